@@ -1,0 +1,26 @@
+"""Exceptions of the project. Each carries a one-line message naming the cause;
+``cli.py`` is the only place that turns them into exit codes."""
+
+
+class CableRobotsError(Exception):
+    """Base class: an error the user can act on, reported as one line."""
+
+
+class InputError(CableRobotsError):
+    """Bad input from the user: a malformed file, an impossible parameter, an unknown name."""
+
+
+class ExportError(CableRobotsError):
+    """The Modelica model could not be turned into an FMU."""
+
+
+class UnsupportedConstructError(ExportError):
+    """The model uses a Modelica construct the builtin backend does not support."""
+
+
+class BackendUnavailableError(ExportError):
+    """The requested export backend is not installed here (e.g. no ``omc`` on PATH)."""
+
+
+class SimulationError(CableRobotsError):
+    """An FMU failed to initialise or to integrate."""
