@@ -1,0 +1,131 @@
+"""Modelica -> FMU export with two backends behind one interface.
+
+- ``openmodelica``: runs ``omc`` (``buildModelFMU``) where it is installed;
+- ``builtin``: rumoca (front end) -> CasADi (our translator) -> C -> gcc, from PyPI alone.
+
+``backend="auto"`` picks openmodelica when ``omc`` is on PATH, else builtin.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import time
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from ..errors import BackendUnavailableError, InputError
+from . import openmodelica
+from .frontend import library_sources
+
+BACKENDS = ("auto", "builtin", "openmodelica")
+FMI_TYPES = ("me", "cs", "me_cs")
+
+
+@dataclass
+class ExportReport:
+    """What an export did and how long each stage took (seconds)."""
+
+    fmu: Path
+    backend: str
+    rebuilt: bool
+    timings: dict[str, float] = field(default_factory=dict)
+    n_states: int | None = None
+    n_variables: int | None = None
+    c_bytes: int | None = None
+
+
+def fmu_name(model: str) -> str:
+    """OpenModelica's file name for a model's FMU: dots become underscores."""
+    return model.replace(".", "_") + ".fmu"
+
+
+def resolve_backend(backend: str) -> str:
+    if backend not in BACKENDS:
+        raise InputError(f"unknown backend {backend!r} (choose from {', '.join(BACKENDS)})")
+    if backend == "auto":
+        return "openmodelica" if openmodelica.available() else "builtin"
+    return backend
+
+
+def source_digest(library: Path, model: str, fmi_type: str, backend: str) -> str:
+    """Hash of everything an FMU is built from: the Modelica sources, the exporter itself,
+    and the export options. An FMU whose GUID does not carry it is stale."""
+    h = hashlib.sha256(f"{model}|{fmi_type}|{backend}".encode())
+    for path in library_sources(library):
+        h.update(path.name.encode())
+        h.update(path.read_bytes())
+    exporter = Path(__file__).parent
+    for path in sorted(exporter.glob("*.py")) + sorted((exporter / "c").glob("*.[ch]")):
+        h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def _guid_of(fmu: Path) -> str | None:
+    try:
+        with zipfile.ZipFile(fmu) as archive:
+            text = archive.read("modelDescription.xml").decode("utf-8", "replace")
+    except (OSError, KeyError, zipfile.BadZipFile):
+        return None
+    start = text.find('guid="')
+    return text[start + 6:text.find('"', start + 6)] if start >= 0 else None
+
+
+def export_fmu(
+    library: str | Path,
+    model: str,
+    out_dir: str | Path,
+    backend: str = "auto",
+    fmi_type: str = "me_cs",
+    *,
+    force: bool = True,
+    progress: Callable[[str], None] | None = None,
+) -> Path:
+    """Export ``model`` of ``library`` to ``out_dir/<model with . as _>.fmu``; returns its path.
+
+    ``library`` is a ``.mo`` file or a package directory with ``package.mo``. With
+    ``force=False`` an existing FMU built from the same sources is kept.
+    """
+    return export_fmu_report(library, model, out_dir, backend, fmi_type, force=force, progress=progress).fmu
+
+
+def export_fmu_report(
+    library: str | Path,
+    model: str,
+    out_dir: str | Path,
+    backend: str = "auto",
+    fmi_type: str = "me_cs",
+    *,
+    force: bool = True,
+    progress: Callable[[str], None] | None = None,
+) -> ExportReport:
+    """Like :func:`export_fmu`, with timings and sizes."""
+    library = Path(library)
+    out_dir = Path(out_dir)
+    if fmi_type not in FMI_TYPES:
+        raise InputError(f"unknown FMI type {fmi_type!r} (choose from {', '.join(FMI_TYPES)})")
+    chosen = resolve_backend(backend)
+    target = out_dir / fmu_name(model)
+    if chosen == "openmodelica":
+        if not openmodelica.available():
+            raise BackendUnavailableError(
+                "backend openmodelica needs omc on PATH; it is not installed here (use --backend builtin)")
+        start = time.perf_counter()
+        openmodelica.export(library, model, target, fmi_type)
+        return ExportReport(target, chosen, True, {"omc": time.perf_counter() - start})
+    from . import builtin
+
+    digest = source_digest(library, model, fmi_type, chosen)
+    if not force and target.is_file() and (_guid_of(target) or "") == builtin.guid_for(model, digest):
+        return ExportReport(target, chosen, False)
+    return builtin.export(library, model, target, fmi_type, digest, progress=progress)
+
+
+def ensure_fmu(library: str | Path, model: str, out_dir: str | Path, backend: str = "auto",
+               progress: Callable[[str], None] | None = None) -> Path:
+    """The FMU of ``model``, rebuilt only when it is missing or stale."""
+    return export_fmu(library, model, out_dir, backend, force=False, progress=progress)
+
+
+__all__ = ["export_fmu", "export_fmu_report", "ensure_fmu", "fmu_name", "ExportReport", "BACKENDS"]

@@ -1,0 +1,181 @@
+"""Sort and solve a square system of scalar equations: matching, BLT, block solution.
+
+Given residuals r_i(v) = 0 in unknowns v (CasADi SX scalars), find an assignment of one
+unknown per equation (maximum bipartite matching), order the equations into strongly
+connected blocks (Tarjan; block lower triangular form) and solve each block for its
+unknowns in terms of everything computed before it. Blocks that are linear in their
+unknowns are solved symbolically; a nonlinear algebraic loop is refused with the
+equations that form it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import casadi as ca
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import maximum_bipartite_matching
+
+from ..errors import ExportError, UnsupportedConstructError
+
+# Linear blocks up to this size are solved symbolically; larger ones would bloat the C code.
+MAX_SYMBOLIC_BLOCK = 24
+
+
+@dataclass
+class Equation:
+    """One scalar residual equation and where it came from (for error messages)."""
+
+    residual: ca.SX
+    origin: str
+    where: str
+
+
+@dataclass
+class Block:
+    equations: list[int]
+    unknowns: list[int]
+
+
+def incidence(equations: list[Equation], unknowns: list[ca.SX]) -> list[list[int]]:
+    """For every equation, the indices of the unknowns it contains."""
+    index = {u.name(): i for i, u in enumerate(unknowns)}
+    rows = []
+    for eq in equations:
+        names = {s.name() for s in ca.symvar(eq.residual)}
+        rows.append(sorted(index[n] for n in names if n in index))
+    return rows
+
+
+def match(rows: list[list[int]], n_unknowns: int) -> np.ndarray:
+    """Maximum matching: for each equation the unknown it solves for, or -1."""
+    data, indices, indptr = [], [], [0]
+    for row in rows:
+        indices.extend(row)
+        data.extend([1] * len(row))
+        indptr.append(len(indices))
+    graph = csr_matrix((data, indices, indptr), shape=(len(rows), n_unknowns))
+    return maximum_bipartite_matching(graph, perm_type="column")
+
+
+def sort_blocks(rows: list[list[int]], assignment: np.ndarray) -> list[Block]:
+    """Tarjan's strongly connected components of the equation dependency graph, in the
+    order they must be solved (a block only uses unknowns solved in earlier blocks)."""
+    solver_of = {int(v): e for e, v in enumerate(assignment)}
+    n = len(rows)
+    edges = [[solver_of[v] for v in row if solver_of.get(v, e) != e] for e, row in enumerate(rows)]
+    order: list[Block] = []
+    index_of = [-1] * n
+    low = [0] * n
+    on_stack = [False] * n
+    stack: list[int] = []
+    counter = 0
+    for root in range(n):
+        if index_of[root] >= 0:
+            continue
+        work = [(root, 0)]
+        while work:
+            node, child = work.pop()
+            if child == 0:
+                index_of[node] = low[node] = counter
+                counter += 1
+                stack.append(node)
+                on_stack[node] = True
+            recurse = False
+            for k in range(child, len(edges[node])):
+                nxt = edges[node][k]
+                if index_of[nxt] < 0:
+                    work.append((node, k + 1))
+                    work.append((nxt, 0))
+                    recurse = True
+                    break
+                if on_stack[nxt]:
+                    low[node] = min(low[node], index_of[nxt])
+            if recurse:
+                continue
+            if low[node] == index_of[node]:
+                members = []
+                while True:
+                    top = stack.pop()
+                    on_stack[top] = False
+                    members.append(top)
+                    if top == node:
+                        break
+                members.sort()
+                order.append(Block(members, [int(assignment[e]) for e in members]))
+            if work:
+                parent = work[-1][0]
+                low[parent] = min(low[parent], low[node])
+    return order
+
+
+def describe(equations: list[Equation], ids: list[int], limit: int = 4) -> str:
+    parts = [f"{equations[i].origin} ({equations[i].where})" for i in ids[:limit]]
+    more = f" and {len(ids) - limit} more" if len(ids) > limit else ""
+    return "; ".join(parts) + more
+
+
+def solve(
+    equations: list[Equation],
+    unknowns: list[ca.SX],
+    names: list[str],
+    system: str,
+    on_unmatched: Callable[[list[int], list[int]], None] | None = None,
+) -> list[ca.SX]:
+    """Solve ``equations`` for ``unknowns``; returns one expression per unknown in terms of
+    the remaining (known) symbols. ``names`` name the unknowns in error messages."""
+    if len(equations) != len(unknowns):
+        raise ExportError(
+            f"{system} is not balanced: {len(equations)} equations for {len(unknowns)} unknowns"
+        )
+    rows = incidence(equations, unknowns)
+    assignment = match(rows, len(unknowns))
+    unmatched_eqs = [i for i, v in enumerate(assignment) if v < 0]
+    if unmatched_eqs:
+        matched = {int(v) for v in assignment if v >= 0}
+        unmatched_vars = [j for j in range(len(unknowns)) if j not in matched]
+        if on_unmatched is not None:
+            on_unmatched(unmatched_eqs, unmatched_vars)
+        raise ExportError(
+            f"{system} is structurally singular: no unknown left for "
+            f"{describe(equations, unmatched_eqs)}; undetermined: "
+            f"{', '.join(names[j] for j in unmatched_vars[:6])}"
+        )
+    solution: list[ca.SX | None] = [None] * len(unknowns)
+    known: dict[str, ca.SX] = {}
+    for block in sort_blocks(rows, assignment):
+        residuals = [equations[e].residual for e in block.equations]
+        block_vars = [unknowns[v] for v in block.unknowns]
+        residual = ca.vertcat(*residuals)
+        used = [s for s in ca.symvar(residual) if s.name() in known]
+        if used:
+            residual = ca.substitute(residual, ca.vertcat(*used), ca.vertcat(*[known[s.name()] for s in used]))
+        v = ca.vertcat(*block_vars)
+        jac = ca.jacobian(residual, v)
+        if ca.depends_on(jac, v):
+            raise UnsupportedConstructError(
+                f"unsupported Modelica construct: a nonlinear algebraic loop in {system} for "
+                f"{', '.join(names[j] for j in block.unknowns[:6])}: {describe(equations, block.equations)}"
+            )
+        if len(block_vars) > MAX_SYMBOLIC_BLOCK:
+            raise UnsupportedConstructError(
+                f"unsupported Modelica construct: a linear algebraic loop of {len(block_vars)} "
+                f"unknowns in {system} (at most {MAX_SYMBOLIC_BLOCK}): {describe(equations, block.equations)}"
+            )
+        offset = ca.substitute(residual, v, ca.SX.zeros(v.shape))
+        if len(block_vars) == 1:
+            if jac.is_zero():
+                raise ExportError(
+                    f"{system}: {names[block.unknowns[0]]} cancels out of "
+                    f"{describe(equations, block.equations)}"
+                )
+            values = [-offset / jac]
+        else:
+            x = ca.solve(jac, -offset)
+            values = [x[i] for i in range(x.shape[0])]
+        for var_index, value in zip(block.unknowns, values):
+            solution[var_index] = value
+            known[unknowns[var_index].name()] = value
+    return [s for s in solution]  # type: ignore[misc]

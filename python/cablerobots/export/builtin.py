@@ -1,0 +1,47 @@
+"""The builtin backend: rumoca front end -> CasADi translator -> C -> gcc -> .fmu."""
+
+from __future__ import annotations
+
+import hashlib
+import tempfile
+import time
+import uuid
+from pathlib import Path
+from typing import Callable
+
+from . import ExportReport
+from .build import compile_shared_library, pack_fmu
+from .codegen import generate
+from .frontend import flatten
+from .translate import STATE, translate
+
+
+def guid_for(model: str, digest: str) -> str:
+    identifier = model.replace(".", "_")
+    return "{" + str(uuid.UUID(hashlib.md5(f"{identifier}:{digest}".encode()).hexdigest())) + "}"
+
+
+def export(library: Path, model: str, target: Path, fmi_type: str, digest: str,
+           progress: Callable[[str], None] | None = None) -> ExportReport:
+    """Build ``target`` from ``model``; nothing is left at ``target`` if any stage fails."""
+    say = progress or (lambda message: None)
+    timings: dict[str, float] = {}
+    identifier = model.replace(".", "_")
+
+    def stage(name: str, fn, *args):
+        say(f"{model}: {name}")
+        start = time.perf_counter()
+        result = fn(*args)
+        timings[name] = time.perf_counter() - start
+        return result
+
+    front = stage("flatten (rumoca)", flatten, library, model)
+    ode = stage("translate (CasADi)", translate, front)
+    with tempfile.TemporaryDirectory(prefix=f"cablerobots-{identifier}-") as tmp:
+        work = Path(tmp)
+        sources = stage("generate C", generate, ode, identifier, front.experiment, work,
+                        guid_for(model, digest), fmi_type)
+        binary = stage("compile (gcc)", compile_shared_library, sources)
+        stage("pack", pack_fmu, sources, binary, target)
+    return ExportReport(target, "builtin", True, timings,
+                        n_states=len(ode.role(STATE)), n_variables=len(ode.variables), c_bytes=sources.c_bytes)

@@ -1,0 +1,706 @@
+/*
+ * FMI 2.0 Model Exchange + Co-Simulation wrapper of the CableRobots builtin exporter.
+ *
+ * The model itself is a set of CasADi-generated functions (model_funcs.c) over vectors:
+ *   cr_calc (p) -> cp                      calculated parameters
+ *   cr_start(p, cp) -> xs                  start values of the states
+ *   cr_init (t, u, p, cp, xs) -> x0        solved initialisation problem
+ *   cr_rhs  (t, x, u, p, cp) -> xdot       state derivatives
+ *   cr_ode  (t, x, u, p, cp) -> xdot, z    derivatives and every algebraic variable
+ *   cr_jac  (t, x, u, p, cp) -> dxdot/dx (sparse), dxdot/dt
+ *   cr_dir  (t, x, u, p, cp, dx, du) -> dxdot, dz    forward directional derivative
+ *   cr_check(t, x, u, p, cp) -> ok[]       assert conditions (1 = holds)
+ * model_data.h (generated) gives the sizes and tables. All Real, Integer and Boolean
+ * variables live in one double array R; a value reference is an index into R:
+ *   [ x | der(x) | z | u | p | cp | constants ]
+ * Co-Simulation integrates with the embedded Rosenbrock method of rosenbrock.c using the
+ * analytic Jacobian.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi2Functions.h"
+#include "model_data.h"
+#include "model_funcs.h"
+#include "rosenbrock.h"
+
+#define OFF_X 0
+#define OFF_XD (OFF_X + NX)
+#define OFF_Z (OFF_XD + NX)
+#define OFF_U (OFF_Z + NZ)
+#define OFF_P (OFF_U + NU)
+#define OFF_CP (OFF_P + NP)
+#define OFF_C (OFF_CP + NCP)
+#define NR (OFF_C + NC)
+#define DIM(n) ((n) > 0 ? (n) : 1)
+
+typedef enum { ST_INSTANTIATED, ST_INIT, ST_EVENT, ST_CONT, ST_STEP, ST_TERMINATED, ST_ERROR } State;
+
+typedef int (*cr_fn)(const casadi_real **arg, casadi_real **res, casadi_int *iw, casadi_real *w, int mem);
+typedef int (*cr_work_fn)(casadi_int *sz_arg, casadi_int *sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+
+typedef struct {
+    fmi2CallbackFunctions cb;
+    char *name;
+    fmi2Type type;
+    int logging;
+    State state;
+    double time;
+    double R[DIM(NR)];
+    double xs[DIM(NX)];
+    int rhs_fresh; /* R[der(x)] is up to date */
+    int all_fresh; /* R[der(x)] and R[z] are up to date */
+    /* CasADi work space, sized for the largest function */
+    const casadi_real **arg;
+    casadi_real **res;
+    casadi_int *iw;
+    casadi_real *w;
+    /* Co-Simulation */
+    rb_solver *rb;
+    double atol[DIM(NX)];
+    double jac_nz[DIM(JAC_NNZ)];
+    double tolerance;
+    int tolerance_defined;
+} Model;
+
+static const double ZERO[1] = {0.0};
+
+/* ---------------------------------------------------------------------------------- */
+static void logmsg(Model *m, fmi2Status status, const char *category, const char *fmt, ...) {
+    char buf[1024];
+    va_list ap;
+    if (!m || !m->cb.logger) return;
+    if (!m->logging && status == fmi2OK) return;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    m->cb.logger(m->cb.componentEnvironment, m->name, status, category, "%s", buf);
+}
+
+static fmi2Status fail(Model *m, const char *fmt, const char *detail) {
+    logmsg(m, fmi2Error, "logStatusError", fmt, detail);
+    return fmi2Error;
+}
+
+static void *alloc(Model *m, size_t n, size_t size) {
+    if (n == 0) n = 1;
+    if (m->cb.allocateMemory) return m->cb.allocateMemory(n, size);
+    return calloc(n, size);
+}
+
+static void release(Model *m, void *p) {
+    if (!p) return;
+    if (m->cb.freeMemory) m->cb.freeMemory(p);
+    else free(p);
+}
+
+static int call(Model *m, cr_fn f, int n_in, const double **in, int n_out, double **out) {
+    int i;
+    for (i = 0; i < n_in; i++) m->arg[i] = in[i];
+    for (i = 0; i < n_out; i++) m->res[i] = out[i];
+    return f(m->arg, m->res, m->iw, m->w, 0);
+}
+
+#define PTR(off, n) ((n) > 0 ? m->R + (off) : ZERO)
+#define WPTR(off, n) ((n) > 0 ? m->R + (off) : NULL)
+
+static int eval_rhs_at(Model *m, double t, const double *x, double *xdot) {
+    const double *in[5] = {&t, NX ? x : ZERO, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCP)};
+    double *out[1] = {xdot};
+    if (NX == 0) return 0;
+    return call(m, cr_rhs, 5, in, 1, out);
+}
+
+static int eval_all(Model *m) {
+    const double *in[5] = {&m->time, PTR(OFF_X, NX), PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCP)};
+    double *out[2] = {WPTR(OFF_XD, NX), WPTR(OFF_Z, NZ)};
+    if (m->all_fresh) return 0;
+    if (call(m, cr_ode, 5, in, 2, out)) return 1;
+    m->all_fresh = m->rhs_fresh = 1;
+    return 0;
+}
+
+static int eval_rhs(Model *m) {
+    if (m->rhs_fresh) return 0;
+    if (eval_rhs_at(m, m->time, m->R + OFF_X, m->R + OFF_XD)) return 1;
+    m->rhs_fresh = 1;
+    return 0;
+}
+
+static void invalidate(Model *m) { m->rhs_fresh = m->all_fresh = 0; }
+
+static int nonfinite(const double *v, int n) {
+    int i;
+    for (i = 0; i < n; i++)
+        if (!isfinite(v[i])) return 1;
+    return 0;
+}
+
+/* Evaluates the assert conditions; parameters_only selects the ones checked at start. */
+static fmi2Status check_asserts(Model *m, int parameters_only) {
+#if N_ASSERT > 0
+    double ok[N_ASSERT];
+    const double *in[5] = {&m->time, PTR(OFF_X, NX), PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCP)};
+    double *out[1] = {ok};
+    int i;
+    fmi2Status status = fmi2OK;
+    if (call(m, cr_check, 5, in, 1, out)) return fail(m, "%s", "evaluating the assertions failed");
+    for (i = 0; i < N_ASSERT; i++) {
+        if (parameters_only && !ASSERT_PARAMETERS_ONLY[i]) continue;
+        if (ok[i] != 0.0) continue;
+        if (ASSERT_IS_ERROR[i]) {
+            logmsg(m, fmi2Error, "logStatusError", "assertion failed at t = %g: %s", m->time, ASSERT_MESSAGE[i]);
+            status = fmi2Error;
+        } else {
+            logmsg(m, fmi2Warning, "logStatusWarning", "assertion warning at t = %g: %s", m->time, ASSERT_MESSAGE[i]);
+            if (status == fmi2OK) status = fmi2Warning;
+        }
+    }
+    return status;
+#else
+    (void)m;
+    (void)parameters_only;
+    return fmi2OK;
+#endif
+}
+
+/* Calculated parameters, start values and the initialisation problem. */
+static fmi2Status initialize(Model *m) {
+    double xs_default[DIM(NX)];
+    int i;
+    fmi2Status status;
+    if (NCP > 0) {
+        const double *in[1] = {PTR(OFF_P, NP)};
+        double *out[1] = {m->R + OFF_CP};
+        if (call(m, cr_calc, 1, in, 1, out)) return fail(m, "%s", "calculated parameters failed");
+    }
+    status = check_asserts(m, 1);
+    if (status == fmi2Error) return status;
+    if (NX > 0) {
+        const double *in_s[2] = {PTR(OFF_P, NP), PTR(OFF_CP, NCP)};
+        double *out_s[1] = {xs_default};
+        const double *in_i[5];
+        double *out_i[1];
+        if (call(m, cr_start, 2, in_s, 1, out_s)) return fail(m, "%s", "start values failed");
+        for (i = 0; i < NX; i++) m->xs[i] = STATE_START_EXACT[i] ? m->R[OFF_X + i] : xs_default[i];
+        in_i[0] = &m->time;
+        in_i[1] = PTR(OFF_U, NU);
+        in_i[2] = PTR(OFF_P, NP);
+        in_i[3] = PTR(OFF_CP, NCP);
+        in_i[4] = m->xs;
+        out_i[0] = m->R + OFF_X;
+        if (call(m, cr_init, 5, in_i, 1, out_i)) return fail(m, "%s", "the initialisation problem failed");
+        if (nonfinite(m->R + OFF_X, NX)) return fail(m, "%s", "the initial states are not finite (check the parameters)");
+    }
+    invalidate(m);
+    if (eval_all(m)) return fail(m, "%s", "evaluating the model equations failed");
+    return status;
+}
+
+/* ---------------------------------------------------------------------------------- */
+const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
+const char *fmi2GetVersion(void) { return fmi2Version; }
+
+fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories, const fmi2String categories[]) {
+    Model *m = (Model *)c;
+    (void)nCategories;
+    (void)categories;
+    if (!m) return fmi2Error;
+    m->logging = loggingOn;
+    return fmi2OK;
+}
+
+fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                              fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
+                              fmi2Boolean visible, fmi2Boolean loggingOn) {
+    Model tmp, *m;
+    casadi_int sz_arg = 0, sz_res = 0, sz_iw = 0, sz_w = 0;
+    casadi_int a, r, iw, w;
+    int i;
+    cr_work_fn works[] = {cr_calc_work, cr_start_work, cr_init_work, cr_rhs_work,
+                          cr_ode_work,  cr_jac_work,   cr_dir_work,  cr_check_work};
+    (void)fmuResourceLocation;
+    (void)visible;
+    if (!functions || !functions->logger) return NULL;
+    memset(&tmp, 0, sizeof tmp);
+    tmp.cb = *functions;
+    tmp.name = (char *)(instanceName ? instanceName : "?");
+    if (!fmuGUID || strcmp(fmuGUID, MODEL_GUID) != 0) {
+        functions->logger(functions->componentEnvironment, tmp.name, fmi2Error, "logStatusError",
+                          "wrong GUID %s, expected %s", fmuGUID ? fmuGUID : "(null)", MODEL_GUID);
+        return NULL;
+    }
+    m = (Model *)alloc(&tmp, 1, sizeof(Model));
+    if (!m) return NULL;
+    memset(m, 0, sizeof *m);
+    m->cb = *functions;
+    m->type = fmuType;
+    m->logging = loggingOn;
+    m->name = (char *)alloc(m, strlen(tmp.name) + 1, 1);
+    if (m->name) strcpy(m->name, tmp.name);
+    for (i = 0; i < (int)(sizeof works / sizeof works[0]); i++) {
+        works[i](&a, &r, &iw, &w);
+        if (a > sz_arg) sz_arg = a;
+        if (r > sz_res) sz_res = r;
+        if (iw > sz_iw) sz_iw = iw;
+        if (w > sz_w) sz_w = w;
+    }
+    m->arg = (const casadi_real **)alloc(m, (size_t)sz_arg + 8, sizeof(casadi_real *));
+    m->res = (casadi_real **)alloc(m, (size_t)sz_res + 8, sizeof(casadi_real *));
+    m->iw = (casadi_int *)alloc(m, (size_t)sz_iw + 1, sizeof(casadi_int));
+    m->w = (casadi_real *)alloc(m, (size_t)sz_w + 1, sizeof(casadi_real));
+    if (!m->name || !m->arg || !m->res || !m->iw || !m->w) {
+        functions->logger(functions->componentEnvironment, tmp.name, fmi2Error, "logStatusError", "out of memory");
+        fmi2FreeInstance(m);
+        return NULL;
+    }
+    for (i = 0; i < NR; i++) m->R[i] = R_START[i];
+    m->state = ST_INSTANTIATED;
+    m->tolerance = 1e-6;
+    return m;
+}
+
+void fmi2FreeInstance(fmi2Component c) {
+    Model *m = (Model *)c;
+    if (!m) return;
+    if (m->rb) rb_free(m->rb);
+    release(m, (void *)m->arg);
+    release(m, m->res);
+    release(m, m->iw);
+    release(m, m->w);
+    release(m, m->name);
+    release(m, m);
+}
+
+fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
+                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
+    Model *m = (Model *)c;
+    (void)stopTimeDefined;
+    (void)stopTime;
+    if (!m || m->state != ST_INSTANTIATED) return fmi2Error;
+    m->tolerance_defined = toleranceDefined;
+    if (toleranceDefined && tolerance > 0) m->tolerance = tolerance;
+    m->time = startTime;
+    return fmi2OK;
+}
+
+fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
+    Model *m = (Model *)c;
+    if (!m || m->state != ST_INSTANTIATED) return fmi2Error;
+    m->state = ST_INIT;
+    invalidate(m);
+    return fmi2OK;
+}
+
+fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
+    Model *m = (Model *)c;
+    fmi2Status status;
+    int i;
+    if (!m || m->state != ST_INIT) return fmi2Error;
+    status = initialize(m);
+    if (status == fmi2Error) {
+        m->state = ST_ERROR;
+        return status;
+    }
+    if (m->type == fmi2CoSimulation && NX > 0) {
+        m->rb = rb_create(NX);
+        if (!m->rb) {
+            m->state = ST_ERROR;
+            return fail(m, "%s", "out of memory for the integrator");
+        }
+        m->rb->rtol = m->tolerance;
+        for (i = 0; i < NX; i++) m->atol[i] = m->tolerance * STATE_NOMINAL[i];
+        m->rb->atol = m->atol;
+    }
+    m->state = (m->type == fmi2ModelExchange) ? ST_EVENT : ST_STEP;
+    return status;
+}
+
+fmi2Status fmi2Terminate(fmi2Component c) {
+    Model *m = (Model *)c;
+    if (!m) return fmi2Error;
+    m->state = ST_TERMINATED;
+    return fmi2OK;
+}
+
+fmi2Status fmi2Reset(fmi2Component c) {
+    Model *m = (Model *)c;
+    int i;
+    if (!m) return fmi2Error;
+    for (i = 0; i < NR; i++) m->R[i] = R_START[i];
+    if (m->rb) {
+        rb_free(m->rb);
+        m->rb = NULL;
+    }
+    m->time = 0;
+    m->state = ST_INSTANTIATED;
+    invalidate(m);
+    return fmi2OK;
+}
+
+/* ---------------------------------------------------------------------------------- */
+/* Computed values (derivatives, algebraics, calculated parameters) are evaluated lazily. */
+static fmi2Status ensure_values(Model *m, const fmi2ValueReference vr[], size_t nvr) {
+    size_t i;
+    int need = 0;
+    for (i = 0; i < nvr; i++) {
+        if (vr[i] >= NR) return fail(m, "%s", "value reference out of range");
+        if ((vr[i] >= OFF_XD && vr[i] < OFF_U) || (vr[i] >= OFF_CP && vr[i] < OFF_C)) need = 1;
+    }
+    if (!need || m->state == ST_INSTANTIATED || m->all_fresh) return fmi2OK;
+    if (m->state == ST_INIT) return initialize(m) == fmi2Error ? fmi2Error : fmi2OK;
+    if (eval_all(m)) return fail(m, "%s", "evaluating the model equations failed");
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
+    Model *m = (Model *)c;
+    size_t i;
+    if (!m) return fmi2Error;
+    if (nvr && (!vr || !value)) return fmi2Error;
+    if (ensure_values(m, vr, nvr) != fmi2OK) return fmi2Error;
+    for (i = 0; i < nvr; i++) value[i] = m->R[vr[i]];
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[]) {
+    Model *m = (Model *)c;
+    size_t i;
+    if (!m) return fmi2Error;
+    if (ensure_values(m, vr, nvr) != fmi2OK) return fmi2Error;
+    for (i = 0; i < nvr; i++) value[i] = (fmi2Integer)m->R[vr[i]];
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[]) {
+    Model *m = (Model *)c;
+    size_t i;
+    if (!m) return fmi2Error;
+    if (ensure_values(m, vr, nvr) != fmi2OK) return fmi2Error;
+    for (i = 0; i < nvr; i++) value[i] = m->R[vr[i]] != 0.0;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {
+    (void)vr;
+    (void)value;
+    return nvr == 0 ? fmi2OK : fail((Model *)c, "%s", "the model has no String variables");
+}
+
+/* What may be set now: parameters and state starts before initialisation ends, inputs always. */
+static fmi2Status settable(Model *m, fmi2ValueReference vr) {
+    unsigned char kind;
+    if (vr >= NR) return fail(m, "%s", "value reference out of range");
+    kind = SETTABLE[vr];
+    if (kind == SET_INPUT) return fmi2OK;
+    if ((kind == SET_PARAMETER || kind == SET_START) && (m->state == ST_INSTANTIATED || m->state == ST_INIT))
+        return fmi2OK;
+    logmsg(m, fmi2Error, "logStatusError", "variable with value reference %u cannot be set now", (unsigned)vr);
+    return fmi2Error;
+}
+
+fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
+    Model *m = (Model *)c;
+    size_t i;
+    if (!m) return fmi2Error;
+    for (i = 0; i < nvr; i++) {
+        if (settable(m, vr[i]) != fmi2OK) return fmi2Error;
+        if (value[i] != value[i]) {
+            logmsg(m, fmi2Error, "logStatusError", "NaN given for value reference %u", (unsigned)vr[i]);
+            return fmi2Error;
+        }
+        m->R[vr[i]] = value[i];
+    }
+    invalidate(m);
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[]) {
+    Model *m = (Model *)c;
+    size_t i;
+    if (!m) return fmi2Error;
+    for (i = 0; i < nvr; i++) {
+        if (settable(m, vr[i]) != fmi2OK) return fmi2Error;
+        m->R[vr[i]] = (double)value[i];
+    }
+    invalidate(m);
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[]) {
+    Model *m = (Model *)c;
+    size_t i;
+    if (!m) return fmi2Error;
+    for (i = 0; i < nvr; i++) {
+        if (settable(m, vr[i]) != fmi2OK) return fmi2Error;
+        m->R[vr[i]] = value[i] ? 1.0 : 0.0;
+    }
+    invalidate(m);
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[]) {
+    (void)vr;
+    (void)value;
+    return nvr == 0 ? fmi2OK : fail((Model *)c, "%s", "the model has no String variables");
+}
+
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) {
+    (void)s;
+    return fail((Model *)c, "%s", "fmi2GetFMUstate is not supported");
+}
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) {
+    (void)s;
+    return fail((Model *)c, "%s", "fmi2SetFMUstate is not supported");
+}
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) {
+    (void)s;
+    return fail((Model *)c, "%s", "fmi2FreeFMUstate is not supported");
+}
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n) {
+    (void)s;
+    (void)n;
+    return fail((Model *)c, "%s", "FMU state serialization is not supported");
+}
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n) {
+    (void)s;
+    (void)b;
+    (void)n;
+    return fail((Model *)c, "%s", "FMU state serialization is not supported");
+}
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate *s) {
+    (void)s;
+    (void)b;
+    (void)n;
+    return fail((Model *)c, "%s", "FMU state serialization is not supported");
+}
+
+/* Forward directional derivative of (der(x), z) with respect to (x, u). */
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
+                                        const fmi2ValueReference vKnown_ref[], size_t nKnown,
+                                        const fmi2Real dvKnown[], fmi2Real dvUnknown[]) {
+    Model *m = (Model *)c;
+    double dx[DIM(NX)], du[DIM(NU)], dxd[DIM(NX)], dz[DIM(NZ)];
+    const double *in[7];
+    double *out[2];
+    size_t i;
+    if (!m) return fmi2Error;
+    memset(dx, 0, sizeof dx);
+    memset(du, 0, sizeof du);
+    for (i = 0; i < nKnown; i++) {
+        fmi2ValueReference r = vKnown_ref[i];
+        if (r < OFF_X + NX) dx[r - OFF_X] = dvKnown[i];
+        else if (r >= OFF_U && r < OFF_U + NU) du[r - OFF_U] = dvKnown[i];
+        else return fail(m, "%s", "directional derivatives are only available with respect to states and inputs");
+    }
+    in[0] = &m->time;
+    in[1] = PTR(OFF_X, NX);
+    in[2] = PTR(OFF_U, NU);
+    in[3] = PTR(OFF_P, NP);
+    in[4] = PTR(OFF_CP, NCP);
+    in[5] = dx;
+    in[6] = du;
+    out[0] = dxd;
+    out[1] = dz;
+    if (call(m, cr_dir, 7, in, 2, out)) return fail(m, "%s", "directional derivative failed");
+    for (i = 0; i < nUnknown; i++) {
+        fmi2ValueReference r = vUnknown_ref[i];
+        if (r >= OFF_XD && r < OFF_XD + NX) dvUnknown[i] = dxd[r - OFF_XD];
+        else if (r >= OFF_Z && r < OFF_Z + NZ) dvUnknown[i] = dz[r - OFF_Z];
+        else if (r < OFF_X + NX) {
+            /* a state as unknown: its derivative with respect to the knowns is the seed */
+            dvUnknown[i] = dx[r - OFF_X];
+        } else if (r >= OFF_U && r < OFF_U + NU) dvUnknown[i] = du[r - OFF_U];
+        else dvUnknown[i] = 0.0;
+    }
+    return fmi2OK;
+}
+
+/* ---------------------------------------------------------------- Model Exchange --- */
+fmi2Status fmi2EnterEventMode(fmi2Component c) {
+    Model *m = (Model *)c;
+    if (!m) return fmi2Error;
+    m->state = ST_EVENT;
+    return fmi2OK;
+}
+
+fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) {
+    Model *m = (Model *)c;
+    if (!m || !info) return fmi2Error;
+    info->newDiscreteStatesNeeded = fmi2False;
+    info->terminateSimulation = fmi2False;
+    info->nominalsOfContinuousStatesChanged = fmi2False;
+    info->valuesOfContinuousStatesChanged = fmi2False;
+    info->nextEventTimeDefined = fmi2False;
+    info->nextEventTime = 0;
+    return fmi2OK;
+}
+
+fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) {
+    Model *m = (Model *)c;
+    if (!m) return fmi2Error;
+    m->state = ST_CONT;
+    return fmi2OK;
+}
+
+fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
+                                       fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation) {
+    Model *m = (Model *)c;
+    fmi2Status status;
+    (void)noSetFMUStatePriorToCurrentPoint;
+    if (!m) return fmi2Error;
+    if (enterEventMode) *enterEventMode = fmi2False;
+    if (terminateSimulation) *terminateSimulation = fmi2False;
+    status = check_asserts(m, 0);
+    if (status == fmi2Error && terminateSimulation) *terminateSimulation = fmi2True;
+    return status;
+}
+
+fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time) {
+    Model *m = (Model *)c;
+    if (!m) return fmi2Error;
+    m->time = time;
+    invalidate(m);
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx) {
+    Model *m = (Model *)c;
+    if (!m || nx != (size_t)NX) return fmi2Error;
+    if (NX > 0) memcpy(m->R + OFF_X, x, sizeof(double) * NX);
+    invalidate(m);
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx) {
+    Model *m = (Model *)c;
+    if (!m || nx != (size_t)NX) return fmi2Error;
+    if (NX == 0) return fmi2OK;
+    if (eval_rhs(m)) return fail(m, "%s", "evaluating the derivatives failed");
+    memcpy(derivatives, m->R + OFF_XD, sizeof(double) * NX);
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real eventIndicators[], size_t ni) {
+    (void)c;
+    (void)eventIndicators;
+    return ni == 0 ? fmi2OK : fmi2Error;
+}
+
+fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
+    Model *m = (Model *)c;
+    if (!m || nx != (size_t)NX) return fmi2Error;
+    if (NX > 0) memcpy(x, m->R + OFF_X, sizeof(double) * NX);
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal[], size_t nx) {
+    int i;
+    if (!c || nx != (size_t)NX) return fmi2Error;
+    for (i = 0; i < NX; i++) x_nominal[i] = STATE_NOMINAL[i];
+    return fmi2OK;
+}
+
+/* ------------------------------------------------------------------ Co-Simulation --- */
+static int rb_rhs_cb(void *ctx, double t, const double *x, double *f) {
+    Model *m = (Model *)ctx;
+    if (eval_rhs_at(m, t, x, f)) return 1;
+    return nonfinite(f, NX);
+}
+
+static int rb_jac_cb(void *ctx, double t, const double *x, double *J, double *dfdt) {
+    Model *m = (Model *)ctx;
+    const double *in[5] = {&t, x, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCP)};
+    double *out[2] = {m->jac_nz, dfdt};
+    const casadi_int *sp = cr_jac_sparsity_out(0);
+    const casadi_int ncol = sp[1];
+    const casadi_int *colind = sp + 2, *row = sp + 2 + ncol + 1;
+    casadi_int j, k;
+    if (call(m, cr_jac, 5, in, 2, out)) return 1;
+    memset(J, 0, sizeof(double) * NX * NX);
+    for (j = 0; j < ncol; j++)
+        for (k = colind[j]; k < colind[j + 1]; k++) J[row[k] + j * NX] = m->jac_nz[k];
+    return 0;
+}
+
+fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
+                      fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
+    Model *m = (Model *)c;
+    double t, tend;
+    int code;
+    (void)noSetFMUStatePriorToCurrentPoint;
+    if (!m || m->state != ST_STEP) return fmi2Error;
+    if (communicationStepSize <= 0) return fail(m, "%s", "communication step size must be positive");
+    if (fabs(currentCommunicationPoint - m->time) > 1e-9 * (1.0 + fabs(m->time)))
+        logmsg(m, fmi2Warning, "logStatusWarning", "doStep at t = %g but the FMU is at t = %g", currentCommunicationPoint, m->time);
+    t = currentCommunicationPoint;
+    tend = currentCommunicationPoint + communicationStepSize;
+    if (NX > 0) {
+        code = rb_advance(m->rb, m, rb_rhs_cb, rb_jac_cb, &t, tend, m->R + OFF_X);
+        if (code != RB_OK) {
+            m->time = t;
+            invalidate(m);
+            m->state = ST_ERROR;
+            logmsg(m, fmi2Error, "logStatusError", "integration failed at t = %.9g: %s", t, rb_strerror(code));
+            return fmi2Error;
+        }
+    }
+    m->time = tend;
+    invalidate(m);
+    if (eval_all(m)) return fail(m, "%s", "evaluating the model equations failed");
+    return check_asserts(m, 0) == fmi2Error ? fmi2Error : fmi2OK;
+}
+
+fmi2Status fmi2CancelStep(fmi2Component c) { return fail((Model *)c, "%s", "fmi2CancelStep: steps are synchronous"); }
+
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                       const fmi2Integer order[], const fmi2Real value[]) {
+    (void)vr;
+    (void)order;
+    (void)value;
+    return nvr == 0 ? fmi2OK : fail((Model *)c, "%s", "input derivatives are not supported");
+}
+
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                        const fmi2Integer order[], fmi2Real value[]) {
+    (void)vr;
+    (void)order;
+    (void)value;
+    return nvr == 0 ? fmi2OK : fail((Model *)c, "%s", "output derivatives are not supported");
+}
+
+static fmi2Status no_status(Model *m) { return fail(m, "%s", "asynchronous status is not supported"); }
+fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *v) {
+    (void)s;
+    (void)v;
+    return no_status((Model *)c);
+}
+fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *v) {
+    Model *m = (Model *)c;
+    if (m && s == fmi2LastSuccessfulTime) {
+        *v = m->time;
+        return fmi2OK;
+    }
+    return no_status(m);
+}
+fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *v) {
+    (void)s;
+    (void)v;
+    return no_status((Model *)c);
+}
+fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *v) {
+    Model *m = (Model *)c;
+    if (m && s == fmi2Terminated) {
+        *v = fmi2False;
+        return fmi2OK;
+    }
+    return no_status(m);
+}
+fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *v) {
+    (void)s;
+    (void)v;
+    return no_status((Model *)c);
+}

@@ -1,0 +1,270 @@
+"""C code and modelDescription.xml for an :class:`~cablerobots.export.translate.OdeModel`.
+
+CasADi generates the model functions (``model_funcs.c``); this module writes the tables the
+FMI wrapper (``c/fmu_wrapper.c``) reads (``model_data.h``) and the model description.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+import casadi as ca
+
+from .. import __version__
+from .frontend import RUMOCA_VERSION, Experiment
+from .translate import (ALGEBRAIC, CALCULATED, CONSTANT, DERIVATIVE, INPUT, OUTPUT, PARAMETER, STATE,
+                        OdeModel, ScalarVariable)
+
+# Value references index one array: [ x | der(x) | z | u | p | cp | constants ].
+LAYOUT = (STATE, DERIVATIVE, "z", INPUT, PARAMETER, CALCULATED, CONSTANT)
+SET_NONE, SET_PARAMETER, SET_INPUT, SET_START = 0, 1, 2, 3
+
+
+@dataclass
+class GeneratedSources:
+    directory: Path
+    model_identifier: str
+    guid: str
+    c_files: list[Path]
+    model_description: Path
+    c_bytes: int
+
+
+def ordered_variables(model: OdeModel) -> list[ScalarVariable]:
+    """Variables in value-reference order (the layout of the wrapper's array)."""
+    def group(v: ScalarVariable) -> int:
+        role = "z" if v.role in (ALGEBRAIC, OUTPUT) else v.role
+        return LAYOUT.index(role)
+
+    return sorted(model.variables, key=lambda v: (group(v), v.index))
+
+
+def model_functions(model: OdeModel) -> list[ca.Function]:
+    """The CasADi functions the wrapper calls (see fmu_wrapper.c)."""
+    t, x, u, p, cp, xs = model.t, model.x, model.u, model.p, model.cp, model.xs
+    dx = ca.SX.sym("dx", x.shape[0])
+    du = ca.SX.sym("du", u.shape[0])
+    outputs = ca.vertcat(model.xdot, model.z)
+    if x.shape[0] + u.shape[0]:
+        seeds = ca.jtimes(outputs, ca.vertcat(x, u), ca.vertcat(dx, du))
+    else:
+        seeds = ca.SX.zeros(outputs.shape)
+    nx = x.shape[0]
+    jac = ca.jacobian(model.xdot, x) if nx else ca.SX(0, 0)
+    dfdt = ca.jacobian(model.xdot, t) if nx else ca.SX(0, 1)
+    checks = ca.vertcat(*[a.condition for a in model.assertions]) if model.assertions else ca.SX(0, 1)
+    dense = ca.densify
+    return [
+        ca.Function("cr_calc", [p], [dense(model.calc)]),
+        ca.Function("cr_start", [p, cp], [dense(model.start)]),
+        ca.Function("cr_init", [t, u, p, cp, xs], [dense(model.init)]),
+        ca.Function("cr_rhs", [t, x, u, p, cp], [dense(model.xdot)]),
+        ca.Function("cr_ode", [t, x, u, p, cp], [dense(model.xdot), dense(model.z)]),
+        ca.Function("cr_jac", [t, x, u, p, cp], [jac, dense(dfdt)]),
+        ca.Function("cr_dir", [t, x, u, p, cp, dx, du], [dense(seeds[:nx]), dense(seeds[nx:])]),
+        ca.Function("cr_check", [t, x, u, p, cp], [dense(checks)]),
+    ]
+
+
+def generate(model: OdeModel, model_identifier: str, experiment: Experiment, directory: Path,
+             guid: str, fmi_type: str = "me_cs") -> GeneratedSources:
+    """Write model_funcs.c/.h, model_data.h and modelDescription.xml into ``directory``."""
+    directory.mkdir(parents=True, exist_ok=True)
+    functions = model_functions(model)
+    generator = ca.CodeGenerator("model_funcs.c", {"with_header": True, "casadi_real": "double"})
+    for f in functions:
+        generator.add(f)
+    generator.generate(str(directory) + "/")
+    variables = ordered_variables(model)
+    jac_nnz = functions[5].sparsity_out(0).nnz()
+    (directory / "model_data.h").write_text(_model_data(model, variables, model_identifier, guid, jac_nnz))
+    description = directory / "modelDescription.xml"
+    description.write_text(_model_description(model, variables, model_identifier, guid, experiment, fmi_type))
+    c_file = directory / "model_funcs.c"
+    return GeneratedSources(directory, model_identifier, guid, [c_file], description, c_file.stat().st_size)
+
+
+def _c_double(value: float | None) -> str:
+    if value is None:
+        return "0.0"
+    if math.isnan(value):
+        return "NAN"
+    if math.isinf(value):
+        return "INFINITY" if value > 0 else "-INFINITY"
+    return repr(float(value))
+
+
+def _c_string(text: str) -> str:
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+
+
+def _c_array(ctype: str, name: str, items: list[str]) -> str:
+    body = ", ".join(items) if items else "0"
+    return f"static const {ctype} {name}[{max(len(items), 1)}] = {{{body}}};\n"
+
+
+def _model_data(model: OdeModel, variables: list[ScalarVariable], identifier: str, guid: str,
+                jac_nnz: int) -> str:
+    counts = {role: 0 for role in LAYOUT}
+    for v in variables:
+        counts["z" if v.role in (ALGEBRAIC, OUTPUT) else v.role] += 1
+    states = [v for v in variables if v.role == STATE]
+    start = []
+    settable = []
+    for v in variables:
+        start.append(_c_double(v.start if v.role in (STATE, INPUT, PARAMETER, CONSTANT) else None))
+        if v.role == PARAMETER:
+            settable.append(str(SET_PARAMETER))
+        elif v.role == INPUT:
+            settable.append(str(SET_INPUT))
+        elif v.role == STATE and v.exact_start:
+            settable.append(str(SET_START))
+        else:
+            settable.append(str(SET_NONE))
+    lines = [
+        "/* Generated by cablerobots.export.codegen: tables of the FMI wrapper. */",
+        "#ifndef MODEL_DATA_H",
+        "#define MODEL_DATA_H",
+        f"#define MODEL_IDENTIFIER {_c_string(identifier)}",
+        f"#define MODEL_GUID {_c_string(guid)}",
+        f"#define NX {counts[STATE]}",
+        f"#define NZ {counts['z']}",
+        f"#define NU {counts[INPUT]}",
+        f"#define NP {counts[PARAMETER]}",
+        f"#define NCP {counts[CALCULATED]}",
+        f"#define NC {counts[CONSTANT]}",
+        f"#define N_ASSERT {len(model.assertions)}",
+        f"#define JAC_NNZ {jac_nnz}",
+        f"#define SET_NONE {SET_NONE}",
+        f"#define SET_PARAMETER {SET_PARAMETER}",
+        f"#define SET_INPUT {SET_INPUT}",
+        f"#define SET_START {SET_START}",
+        "",
+        _c_array("double", "R_START", start),
+        _c_array("unsigned char", "SETTABLE", settable),
+        _c_array("char", "STATE_START_EXACT", ["1" if v.exact_start else "0" for v in states]),
+        _c_array("double", "STATE_NOMINAL", [_c_double(abs(v.nominal) if v.nominal else 1.0) for v in states]),
+        _c_array("char* const", "ASSERT_MESSAGE",
+                 [_c_string(f"{a.message} ({a.where})") for a in model.assertions]),
+        _c_array("char", "ASSERT_IS_ERROR", ["1" if a.level == "error" else "0" for a in model.assertions]),
+        _c_array("char", "ASSERT_PARAMETERS_ONLY", ["1" if a.parameters_only else "0" for a in model.assertions]),
+        "#endif",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _attr(name: str, value) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        text = repr(value) if math.isfinite(value) else ("INF" if value > 0 else "-INF")
+        return f" {name}=\"{text}\""
+    return f" {name}={quoteattr(str(value))}"
+
+
+def _fmi_value(v: ScalarVariable, value: float | None):
+    if value is None:
+        return None
+    if v.type == "Integer":
+        return str(int(value))
+    if v.type == "Boolean":
+        return "true" if value else "false"
+    return float(value)
+
+
+def _model_description(model: OdeModel, variables: list[ScalarVariable], identifier: str, guid: str,
+                       experiment: Experiment, fmi_type: str) -> str:
+    position = {id(v): k + 1 for k, v in enumerate(variables)}
+    states = [v for v in variables if v.role == STATE]
+    units = sorted({v.unit for v in variables if v.unit})
+    out = ['<?xml version="1.0" encoding="UTF-8"?>']
+    out.append(
+        "<fmiModelDescription"
+        + _attr("fmiVersion", "2.0")
+        + _attr("modelName", model.name)
+        + _attr("guid", guid)
+        + _attr("description", model.description or None)
+        + _attr("generationTool", f"CableRobots {__version__} builtin exporter (rumoca {RUMOCA_VERSION}, CasADi {ca.__version__})")
+        + _attr("variableNamingConvention", "structured")
+        + _attr("numberOfEventIndicators", "0")
+        + ">"
+    )
+    if fmi_type in ("me", "me_cs"):
+        out.append(f'  <ModelExchange modelIdentifier="{identifier}" providesDirectionalDerivative="true" '
+                   'canGetAndSetFMUstate="false" canNotUseMemoryManagementFunctions="false"/>')
+    if fmi_type in ("cs", "me_cs"):
+        out.append(f'  <CoSimulation modelIdentifier="{identifier}" providesDirectionalDerivative="true" '
+                   'canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" '
+                   'maxOutputDerivativeOrder="0" canGetAndSetFMUstate="false" '
+                   'canNotUseMemoryManagementFunctions="false"/>')
+    if units:
+        out.append("  <UnitDefinitions>")
+        out += [f"    <Unit{_attr('name', u)}/>" for u in units]
+        out.append("  </UnitDefinitions>")
+    if any(x is not None for x in (experiment.start_time, experiment.stop_time, experiment.tolerance,
+                                    experiment.interval)):
+        out.append("  <DefaultExperiment" + _attr("startTime", experiment.start_time)
+                   + _attr("stopTime", experiment.stop_time) + _attr("tolerance", experiment.tolerance)
+                   + _attr("stepSize", experiment.interval) + "/>")
+    out.append("  <ModelVariables>")
+    for vr, v in enumerate(variables):
+        causality, variability, initial = _fmi_kind(v)
+        out.append(f"    <!-- {position[id(v)]} -->")
+        out.append("    <ScalarVariable" + _attr("name", v.name) + _attr("valueReference", str(vr))
+                   + _attr("description", v.description) + _attr("causality", causality)
+                   + _attr("variability", variability) + _attr("initial", initial) + ">")
+        has_start = (initial in ("exact", "approx") or causality in ("input", "parameter")
+                     or variability == "constant")
+        start = _fmi_value(v, v.start) if has_start else None
+        if v.type == "Real":
+            derivative = position[id(states[v.state_index])] if v.role == DERIVATIVE else None
+            out.append("      <Real" + _attr("unit", v.unit) + _attr("min", v.min) + _attr("max", v.max)
+                       + _attr("nominal", v.nominal) + _attr("start", start)
+                       + _attr("derivative", None if derivative is None else str(derivative)) + "/>")
+        else:
+            out.append(f"      <{v.type}" + _attr("start", start) + "/>")
+        out.append("    </ScalarVariable>")
+    out.append("  </ModelVariables>")
+    out.append("  <ModelStructure>")
+    outputs = [v for v in variables if v.role == OUTPUT]
+    if outputs:
+        out.append("    <Outputs>")
+        out += [f'      <Unknown index="{position[id(v)]}"/>' for v in outputs]
+        out.append("    </Outputs>")
+    derivatives = sorted((v for v in variables if v.role == DERIVATIVE), key=lambda v: v.state_index)
+    if derivatives:
+        out.append("    <Derivatives>")
+        out += [f'      <Unknown index="{position[id(v)]}"/>' for v in derivatives]
+        out.append("    </Derivatives>")
+    initial_unknowns = [v for v in variables
+                        if v.role in (OUTPUT, DERIVATIVE, CALCULATED) or (v.role == STATE and not v.exact_start)]
+    if initial_unknowns:
+        out.append("    <InitialUnknowns>")
+        out += [f'      <Unknown index="{position[id(v)]}"/>'
+                for v in sorted(initial_unknowns, key=lambda v: position[id(v)])]
+        out.append("    </InitialUnknowns>")
+    out.append("  </ModelStructure>")
+    out.append("</fmiModelDescription>")
+    return "\n".join(out) + "\n"
+
+
+def _fmi_kind(v: ScalarVariable) -> tuple[str, str, str | None]:
+    """causality, variability, initial."""
+    if v.role == PARAMETER:
+        return "parameter", "fixed", None
+    if v.role == CALCULATED:
+        return "calculatedParameter", "fixed", "calculated"
+    if v.role == CONSTANT:
+        return "local", "constant", None
+    if v.role == INPUT:
+        return "input", "continuous", None
+    if v.role == OUTPUT:
+        return "output", "continuous", "calculated"
+    if v.role == STATE:
+        return "local", "continuous", "exact" if v.exact_start else "calculated"
+    return "local", "continuous", "calculated"
+

@@ -1,0 +1,860 @@
+"""Evaluate rumoca DAE expressions into CasADi SX.
+
+Values are numpy object arrays (0-d for scalars) whose elements are Python numbers or
+``casadi.SX`` scalars, so constant sub-expressions fold as plain numbers and array
+semantics (slicing, broadcasting, matrix products) come from numpy. Modelica functions are
+inlined by interpreting their algorithm section symbolically.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Callable
+
+import casadi as ca
+import numpy as np
+
+from ..errors import ExportError, UnsupportedConstructError
+from .frontend import SourceMap
+
+Array = np.ndarray
+NAMED_ARG = "__rumoca_named_arg__."
+
+
+def arr(value: Any) -> Array:
+    """Wrap a number, SX scalar, list or array as a numpy object array."""
+    if isinstance(value, np.ndarray):
+        return value if value.dtype == object else value.astype(object)
+    if isinstance(value, ca.SX):
+        if value.is_scalar():
+            out = np.empty((), dtype=object)
+            out[()] = value
+            return out
+        rows = [[value[i, j] for j in range(value.size2())] for i in range(value.size1())]
+        return np.array(rows, dtype=object)
+    if isinstance(value, (list, tuple)):
+        items = [arr(v) for v in value]
+        if not items:
+            return np.empty((0,), dtype=object)
+        return np.stack(items)
+    out = np.empty((), dtype=object)
+    out[()] = value
+    return out
+
+
+def scalars(value: Array) -> list:
+    """The elements of an array in row-major order."""
+    return list(arr(value).reshape(-1))
+
+
+def is_symbolic(x: Any) -> bool:
+    return isinstance(x, ca.SX) and not x.is_constant()
+
+
+def to_number(x: Any) -> float | None:
+    """A plain float where ``x`` is numeric, else None."""
+    if isinstance(x, (bool, int, float, np.integer, np.floating)):
+        return float(x)
+    if isinstance(x, ca.SX) and x.is_constant() and x.is_scalar():
+        return float(ca.DM(x))
+    return None
+
+
+def _elementwise(fn: Callable, *args: Array) -> Array:
+    arrays = np.broadcast_arrays(*[arr(a) for a in args])
+    out = np.empty(arrays[0].shape, dtype=object)
+    for idx in np.ndindex(out.shape):
+        out[idx] = fn(*[a[idx] for a in arrays])
+    return out
+
+
+def _math(num_fn: Callable, sx_fn: Callable) -> Callable:
+    def fn(*xs):
+        nums = [to_number(x) for x in xs]
+        if all(n is not None for n in nums):
+            try:
+                return num_fn(*nums)
+            except (ValueError, ZeroDivisionError, OverflowError):
+                return float("nan")
+        return sx_fn(*xs)
+
+    return fn
+
+
+def _sign(x: float) -> float:
+    return float((x > 0) - (x < 0))
+
+
+SCALAR_FUNCTIONS: dict[str, Callable] = {
+    "Sqrt": _math(math.sqrt, ca.sqrt),
+    "Sin": _math(math.sin, ca.sin),
+    "Cos": _math(math.cos, ca.cos),
+    "Tan": _math(math.tan, ca.tan),
+    "Asin": _math(math.asin, ca.asin),
+    "Acos": _math(math.acos, ca.acos),
+    "Atan": _math(math.atan, ca.atan),
+    "Sinh": _math(math.sinh, ca.sinh),
+    "Cosh": _math(math.cosh, ca.cosh),
+    "Tanh": _math(math.tanh, ca.tanh),
+    "Exp": _math(math.exp, ca.exp),
+    "Log": _math(math.log, ca.log),
+    "Log10": _math(math.log10, ca.log10),
+    "Abs": _math(abs, ca.fabs),
+    "Sign": _math(_sign, ca.sign),
+    "Atan2": _math(math.atan2, ca.atan2),
+}
+
+# Builtins that only make sense on numbers: on symbolic arguments they would create events.
+EVENT_FUNCTIONS = {
+    "Floor": math.floor,
+    "Ceil": math.ceil,
+    "Integer": math.floor,
+    "Mod": lambda a, b: a - math.floor(a / b) * b,
+    "Rem": lambda a, b: a - math.trunc(a / b) * b,
+    "Div": lambda a, b: float(math.trunc(a / b)),
+}
+
+UNSUPPORTED_BUILTINS = {
+    "Pre": "pre() (discrete-time variables)",
+    "Change": "change() (events)",
+    "Edge": "edge() (events)",
+    "Reinit": "reinit() (events)",
+    "Sample": "sample() (clocked/sampled systems)",
+    "Initial": "initial() (events)",
+    "Terminal": "terminal() (events)",
+    "Delay": "delay()",
+    "Cardinality": "cardinality()",
+}
+
+
+class Scope:
+    """Name lookup: a dictionary of locals (function variables, loop iterators) in front of
+    the model's variables. Modelica functions have one flat namespace, so one dict serves."""
+
+    def __init__(self, lookup: Callable[[str], Array | None], local: dict | None = None):
+        self._lookup = lookup
+        self.local: dict[str, Array] = local if local is not None else {}
+
+    def get(self, name: str) -> Array | None:
+        if name in self.local:
+            return self.local[name]
+        return self._lookup(name)
+
+    def with_locals(self, extra: dict) -> "Scope":
+        """A new scope: these locals on top of a copy of the current ones."""
+        return Scope(self._lookup, {**self.local, **extra})
+
+
+class Evaluator:
+    """Turns rumoca expression dictionaries into arrays of SX / numbers."""
+
+    def __init__(
+        self,
+        lookup: Callable[[str], Array | None],
+        functions: dict[str, Any],
+        sources: SourceMap,
+        der: Callable[[Array, dict], Array] | None = None,
+    ):
+        self.scope = Scope(lookup)
+        self.functions = functions
+        self.sources = sources
+        self.der = der
+        self._call_depth = 0
+
+    # -- errors ----------------------------------------------------------------------------
+    def unsupported(self, what: str, node: Any) -> UnsupportedConstructError:
+        return UnsupportedConstructError(f"unsupported Modelica construct: {what} ({self.where(node)})")
+
+    def where(self, node: Any) -> str:
+        span = _find_span(node)
+        return self.sources.locate(span, _find_name(node))
+
+    # -- entry -----------------------------------------------------------------------------
+    def eval(self, node: Any, scope: Scope | None = None) -> Array:
+        """An expression's value; a call of a function with several outputs gives its first."""
+        value = self.eval_multi(node, scope)
+        if isinstance(value, TupleValue):
+            return value.items[0]
+        return value
+
+    def eval_multi(self, node: Any, scope: Scope | None = None) -> "Array | TupleValue":
+        """Like :meth:`eval`, but keeps all outputs of a function call (for tuple equations)."""
+        scope = scope or self.scope
+        if node is None:
+            raise ExportError("empty expression in the DAE")
+        if not isinstance(node, dict) or len(node) != 1:
+            raise ExportError(f"unexpected expression node {str(node)[:80]}")
+        kind, body = next(iter(node.items()))
+        method = getattr(self, f"_eval_{kind}", None)
+        if method is None:
+            raise self.unsupported(f"expression kind {kind}", node)
+        return method(body, scope, node)
+
+    def scalar(self, node: Any, scope: Scope | None = None) -> Any:
+        value = self.eval(node, scope)
+        if value.size != 1:
+            raise ExportError(f"expected a scalar, got an array of shape {value.shape} ({self.where(node)})")
+        return value.reshape(-1)[0]
+
+    def integer(self, node: Any, scope: Scope | None = None) -> int:
+        value = to_number(self.scalar(node, scope))
+        if value is None or value != int(value):
+            raise self.unsupported("a non-constant integer where a constant one is required", node)
+        return int(value)
+
+    # -- leaves ----------------------------------------------------------------------------
+    def _eval_Literal(self, body, scope, node):
+        (kind, value), = body["value"].items()
+        if kind == "Boolean":
+            return arr(1.0 if value else 0.0)
+        if kind == "String":
+            return arr(value)
+        if kind == "Integer":
+            return arr(int(value))
+        return arr(float(value))
+
+    def _eval_VarRef(self, body, scope, node):
+        name = body["name"]["name"] if isinstance(body["name"], dict) else body["name"]
+        value = scope.get(name)
+        if value is None:
+            raise ExportError(f"unknown variable {name!r} in an expression ({self.where(node)})")
+        return self.subscript(value, body.get("subscripts") or [], scope, node)
+
+    def _eval_Index(self, body, scope, node):
+        return self.subscript(self.eval(body["base"], scope), body.get("subscripts") or [], scope, node)
+
+    def _eval_Range(self, body, scope, node):
+        start = self.integer(body["start"], scope)
+        step = self.integer(body["step"], scope) if body.get("step") else 1
+        end = self.integer(body["end"], scope)
+        if step == 0:
+            raise self.unsupported("a range with step 0", node)
+        values = list(range(start, end + (1 if step > 0 else -1), step))
+        out = np.empty((len(values),), dtype=object)
+        out[:] = values
+        return out
+
+    def _eval_Tuple(self, body, scope, node):
+        return TupleValue([None if element in (None, "Empty") else self.eval(element, scope)
+                           for element in body["elements"]])
+
+    def _eval_Empty(self, body, scope, node):
+        return arr(None)
+
+    # -- arrays ----------------------------------------------------------------------------
+    def _eval_Array(self, body, scope, node):
+        elements = body["elements"]
+        if not body.get("is_matrix"):
+            return arr([self.eval(e, scope) for e in elements])
+        rows = []
+        for element in elements:
+            (kind, inner), = element.items()
+            blocks = inner["elements"] if kind == "Array" and inner.get("is_matrix") else [element]
+            row = [_as_matrix(self.eval(b, scope)) for b in blocks]
+            heights = {b.shape[0] for b in row}
+            if len(heights) != 1:
+                raise ExportError(f"matrix row blocks of different heights ({self.where(node)})")
+            rows.append(np.concatenate(row, axis=1))
+        widths = {r.shape[1] for r in rows}
+        if len(widths) != 1:
+            raise ExportError(f"matrix rows of different widths ({self.where(node)})")
+        return np.concatenate(rows, axis=0)
+
+    def _eval_ArrayComprehension(self, body, scope, node):
+        if body.get("filter"):
+            raise self.unsupported("an array comprehension with a filter", node)
+        indices = body["indices"]
+
+        def build(level: int, local: dict) -> Array:
+            if level == len(indices):
+                return self.eval(body["expr"], scope.with_locals(local))
+            index = indices[level]
+            name = index.get("name") or index.get("ident")
+            values = self.eval(index["range"], scope.with_locals(local))
+            return arr([build(level + 1, {**local, name: arr(v)}) for v in scalars(values)])
+
+        return build(0, {})
+
+    # -- operators -------------------------------------------------------------------------
+    def _eval_Unary(self, body, scope, node):
+        operand = self.eval(body.get("rhs") or body.get("arg"), scope)
+        op = body["op"]
+        if op in ("Minus", "DotMinus"):
+            return _elementwise(lambda a: -a, operand)
+        if op in ("Plus", "DotPlus"):
+            return operand
+        if op == "Not":
+            return _elementwise(_not, operand)
+        raise self.unsupported(f"unary operator {op}", node)
+
+    def _eval_Binary(self, body, scope, node):
+        op = body["op"]
+        lhs = self.eval(body["lhs"], scope)
+        rhs = self.eval(body["rhs"], scope)
+        if op in ("Add", "Sub", "ElemAdd", "ElemSub"):
+            if op in ("Add", "Sub") and lhs.shape != rhs.shape and lhs.ndim and rhs.ndim:
+                raise ExportError(f"shape mismatch {lhs.shape} vs {rhs.shape} ({self.where(node)})")
+            return _elementwise((lambda a, b: a + b) if op.endswith("Add") else (lambda a, b: a - b), lhs, rhs)
+        if op == "Mul":
+            return _modelica_mul(lhs, rhs)
+        if op in ("ElemMul",):
+            return _elementwise(lambda a, b: a * b, lhs, rhs)
+        if op in ("Div", "ElemDiv"):
+            return _elementwise(_div, lhs, rhs)
+        if op in ("Exp", "ElemExp"):
+            if op == "Exp" and lhs.ndim == 2:
+                return _matrix_power(lhs, self.integer(body["rhs"], scope))
+            return _elementwise(_pow, lhs, rhs)
+        if op in ("Lt", "Le", "Gt", "Ge", "Eq", "Neq"):
+            return _elementwise(COMPARE[op], lhs, rhs)
+        if op == "And":
+            return _elementwise(_and, lhs, rhs)
+        if op == "Or":
+            return _elementwise(_or, lhs, rhs)
+        raise self.unsupported(f"binary operator {op}", node)
+
+    def _eval_If(self, body, scope, node):
+        branches = body["branches"]
+        result = self.eval(body["else_branch"], scope)
+        for cond_node, value_node in reversed(branches):
+            cond = self.scalar(cond_node, scope)
+            number = to_number(cond)
+            if number is not None:
+                if number:
+                    result = self.eval(value_node, scope)
+                continue
+            value = self.eval(value_node, scope)
+            result = _elementwise(lambda a, b, c=cond: _if_else(c, a, b), value, result)
+        return result
+
+    # -- calls -----------------------------------------------------------------------------
+    def _eval_BuiltinCall(self, body, scope, node):
+        name = body["function"]
+        args = body.get("args") or []
+        if name in UNSUPPORTED_BUILTINS:
+            raise self.unsupported(UNSUPPORTED_BUILTINS[name], node)
+        if name == "Der":
+            if self.der is None:
+                raise self.unsupported("der() outside the model equations", node)
+            return self.der(self.eval(args[0], scope), node)
+        if name in ("NoEvent", "Smooth"):
+            return self.eval(args[-1], scope)
+        if name == "Homotopy":
+            return self.eval(args[0], scope)
+        if name in SCALAR_FUNCTIONS:
+            values = [self.eval(a, scope) for a in args]
+            return _elementwise(SCALAR_FUNCTIONS[name], *values)
+        if name in EVENT_FUNCTIONS:
+            values = [self.eval(a, scope) for a in args]
+            nums = [[to_number(v) for v in scalars(x)] for x in values]
+            if any(n is None for vs in nums for n in vs):
+                raise self.unsupported(
+                    f"{name.lower()}() of a time-varying argument (it generates events)", node)
+            return _elementwise(lambda *xs: float(EVENT_FUNCTIONS[name](*[to_number(x) for x in xs])), *values)
+        if name in ("Max", "Min"):
+            values = [self.eval(a, scope) for a in args]
+            fn = _fmax if name == "Max" else _fmin
+            if len(values) == 1:
+                items = scalars(values[0])
+                out = items[0]
+                for item in items[1:]:
+                    out = fn(out, item)
+                return arr(out)
+            return _elementwise(fn, *values)
+        if name in ("Sum", "Product"):
+            if len(args) != 1:
+                raise self.unsupported(f"{name.lower()}() with a reduction expression", node)
+            items = scalars(self.eval(args[0], scope))
+            out: Any = 0.0 if name == "Sum" else 1.0
+            for item in items:
+                out = out + item if name == "Sum" else out * item
+            return arr(out)
+        if name == "Size":
+            value = self.eval(args[0], scope)
+            if len(args) == 1:
+                return arr(list(value.shape))
+            return arr(int(value.shape[self.integer(args[1], scope) - 1]))
+        if name == "Ndims":
+            return arr(int(self.eval(args[0], scope).ndim))
+        if name == "Scalar":
+            return arr(scalars(self.eval(args[0], scope))[0])
+        if name == "Vector":
+            return np.array(scalars(self.eval(args[0], scope)) + [], dtype=object).reshape(-1)
+        if name == "Matrix":
+            return _as_matrix(self.eval(args[0], scope))
+        if name in ("Zeros", "Ones"):
+            dims = [self.integer(a, scope) for a in args]
+            return np.full(dims, 0.0 if name == "Zeros" else 1.0, dtype=object)
+        if name == "Fill":
+            value = self.eval(args[0], scope)
+            dims = [self.integer(a, scope) for a in args[1:]]
+            out = np.empty(tuple(dims) + value.shape, dtype=object)
+            for idx in np.ndindex(*dims):
+                out[idx] = value
+            return out
+        if name == "Identity":
+            n = self.integer(args[0], scope)
+            return np.eye(n).astype(object)
+        if name == "Diagonal":
+            items = scalars(self.eval(args[0], scope))
+            out = np.zeros((len(items), len(items))).astype(object)
+            for i, item in enumerate(items):
+                out[i, i] = item
+            return out
+        if name == "Transpose":
+            return self.eval(args[0], scope).T
+        if name == "OuterProduct":
+            a, b = (self.eval(x, scope).reshape(-1) for x in args)
+            return np.array([[ai * bj for bj in b] for ai in a], dtype=object)
+        if name == "Symmetric":
+            m = self.eval(args[0], scope)
+            out = m.copy()
+            for i in range(m.shape[0]):
+                for j in range(i):
+                    out[i, j] = m[j, i]
+            return out
+        if name == "Cross":
+            a, b = (self.eval(x, scope).reshape(-1) for x in args)
+            return arr([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+        if name == "Skew":
+            a = self.eval(args[0], scope).reshape(-1)
+            return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]], dtype=object)
+        if name == "Cat":
+            dim = self.integer(args[0], scope)
+            parts = [self.eval(a, scope) for a in args[1:]]
+            return np.concatenate(parts, axis=dim - 1)
+        if name == "Linspace":
+            x1, x2 = self.scalar(args[0], scope), self.scalar(args[1], scope)
+            n = self.integer(args[2], scope)
+            return arr([x1 + (x2 - x1) * i / (n - 1) for i in range(n)])
+        if name == "SemiLinear":
+            x, k1, k2 = (self.eval(a, scope) for a in args)
+            return _elementwise(lambda a, b, c: _if_else(a >= 0, b * a, c * a), x, k1, k2)
+        raise self.unsupported(f"builtin {name.lower()}()", node)
+
+    def _eval_FunctionCall(self, body, scope, node):
+        name = body["name"]["name"] if isinstance(body["name"], dict) else body["name"]
+        positional, named = [], {}
+        for arg in body.get("args") or []:
+            call = arg.get("FunctionCall") if isinstance(arg, dict) else None
+            if call is not None:
+                arg_name = call["name"]["name"] if isinstance(call["name"], dict) else call["name"]
+                if arg_name.startswith(NAMED_ARG):
+                    named[arg_name[len(NAMED_ARG):]] = self.eval(call["args"][0], scope)
+                    continue
+            positional.append(self.eval(arg, scope))
+        outputs = self.call(name, positional, named, node)
+        return outputs[0] if len(outputs) == 1 else TupleValue(outputs)
+
+    def call(self, name: str, positional: list[Array], named: dict[str, Array], node: Any) -> list[Array]:
+        """Inline a Modelica function: run its algorithm on symbolic arguments."""
+        function = self.functions.get(name)
+        if function is None:
+            builtin = name.split(".")[-1]
+            if builtin in ("cross", "skew", "identity", "transpose"):
+                raise self.unsupported(f"function {name}", node)
+            raise self.unsupported(f"call of unknown function {name}", node)
+        if function.get("external"):
+            raise self.unsupported(f"external function {name}", node)
+        if function.get("is_constructor"):
+            raise self.unsupported(f"record constructor {name}", node)
+        self._call_depth += 1
+        if self._call_depth > 50:
+            raise self.unsupported(f"recursive function {name}", node)
+        try:
+            local: dict[str, Array] = {}
+            fscope = Scope(self.scope._lookup, local)
+            inputs = function["inputs"]
+            if len(positional) > len(inputs):
+                raise ExportError(f"too many arguments to {name} ({self.where(node)})")
+            for i, inp in enumerate(inputs):
+                if i < len(positional):
+                    local[inp["name"]] = positional[i]
+                elif inp["name"] in named:
+                    local[inp["name"]] = named[inp["name"]]
+                elif inp.get("default") is not None:
+                    local[inp["name"]] = self.eval(inp["default"], fscope)
+                else:
+                    raise ExportError(f"missing argument {inp['name']} of {name} ({self.where(node)})")
+            for var in function.get("outputs", []) + function.get("locals", []):
+                local[var["name"]] = self._initial_value(var, fscope)
+            try:
+                self.run(function.get("body") or [], fscope)
+            except _Return:
+                pass
+            return [local[out["name"]] for out in function["outputs"]]
+        finally:
+            self._call_depth -= 1
+
+    def _initial_value(self, var: dict, scope: Scope) -> Array:
+        if var.get("default") is not None:
+            return self.eval(var["default"], scope)
+        dims = []
+        for dim, shape in zip(var.get("dims") or [], var.get("shape_expr") or []):
+            if isinstance(shape, dict) and "Expr" in shape:
+                dims.append(self.integer(shape["Expr"]["expr"], scope))
+            elif isinstance(shape, dict) and "Index" in shape:
+                dims.append(int(shape["Index"]["value"]))
+            elif dim and dim > 0:
+                dims.append(int(dim))
+            else:
+                return arr(None)  # size fixed by its first assignment
+        return np.full(dims, 0.0, dtype=object) if dims else arr(0.0)
+
+    # -- algorithms ------------------------------------------------------------------------
+    def run(self, statements: list, scope: Scope) -> None:
+        for statement in statements:
+            (kind, body), = statement.items()
+            if kind == "Assignment":
+                self._assign(body["comp"], self.eval(body["value"], scope), scope, statement)
+            elif kind == "For":
+                self._run_for(body, scope)
+            elif kind == "If":
+                self._run_if(body, scope, statement)
+            elif kind == "While":
+                self._run_while(body, scope, statement)
+            elif kind == "Return":
+                raise _Return()
+            elif kind == "Break":
+                raise _Break()
+            elif kind == "Assert":
+                continue  # asserts inside functions are not checked by the builtin backend
+            elif kind == "FunctionCall":
+                self._run_call_statement(body, scope, statement)
+            elif kind == "Empty":
+                continue
+            else:
+                raise self.unsupported(f"algorithm statement {kind}", statement)
+
+    def _run_call_statement(self, body, scope, statement):
+        outputs = body.get("outputs") or []
+        node = {"FunctionCall": {k: v for k, v in body.items() if k != "outputs"}}
+        value = self.eval_multi(node, scope)
+        values = value.items if isinstance(value, TupleValue) else [value]
+        for target, val in zip(outputs, values):
+            if target is None or target == "Empty":
+                continue
+            comp = target.get("VarRef", {}).get("name") if isinstance(target, dict) else None
+            if comp is None:
+                raise self.unsupported("a function call statement with complex outputs", statement)
+            self._assign_name(comp["name"] if isinstance(comp, dict) else comp,
+                              target["VarRef"].get("subscripts") or [], val, scope, statement)
+
+    def _assign(self, comp: dict, value: Array, scope: Scope, node) -> None:
+        parts = comp["parts"]
+        if len(parts) != 1:
+            raise self.unsupported("assignment to a record field", node)
+        self._assign_name(parts[0]["ident"], parts[0].get("subs") or [], value, scope, node)
+
+    def _assign_name(self, name: str, subs: list, value: Array, scope: Scope, node) -> None:
+        if name not in scope.local:
+            raise self.unsupported(f"assignment to {name}, which is not a variable of the function", node)
+        if not subs:
+            scope.local[name] = arr(value).copy()
+            return
+        target = scope.local[name].copy()  # copy on write: branch snapshots share arrays
+        index = tuple(self._subscript_index(s, target.shape[i], scope, node) for i, s in enumerate(subs))
+        target[index] = value
+        scope.local[name] = target
+
+    def _run_for(self, body, scope: Scope) -> None:
+        statements = body.get("equations") or body.get("statements") or body.get("body") or []
+        names = [index.get("ident") or index.get("name") for index in body["indices"]]
+        saved = {n: scope.local[n] for n in names if n in scope.local}
+
+        def loop(level: int) -> None:
+            if level == len(names):
+                self.run(statements, scope)
+                return
+            for v in scalars(self.eval(body["indices"][level]["range"], scope)):
+                scope.local[names[level]] = arr(v)
+                loop(level + 1)
+
+        try:
+            loop(0)
+        except _Break:
+            pass
+        finally:
+            for n in names:
+                scope.local.pop(n, None)
+            scope.local.update(saved)
+
+    def _run_if(self, body, scope: Scope, node) -> None:
+        blocks = [(b["cond"], b["stmts"]) for b in body.get("cond_blocks") or []]
+        self._run_branches(blocks, body.get("else_block") or [], scope, node)
+
+    def _run_branches(self, blocks, else_block, scope: Scope, node) -> None:
+        if not blocks:
+            self.run(else_block, scope)
+            return
+        cond = self.scalar(blocks[0][0], scope)
+        number = to_number(cond)
+        if number is not None:
+            if number:
+                self.run(blocks[0][1], scope)
+            else:
+                self._run_branches(blocks[1:], else_block, scope, node)
+            return
+        # A symbolic condition: run both branches on snapshots, merge with if_else.
+        then_scope = Scope(scope._lookup, dict(scope.local))
+        else_scope = Scope(scope._lookup, dict(scope.local))
+        self.run(blocks[0][1], then_scope)
+        self._run_branches(blocks[1:], else_block, else_scope, node)
+        for name in scope.local:
+            a, b = then_scope.local[name], else_scope.local[name]
+            if a is b:
+                continue
+            if a.shape != b.shape:
+                raise self.unsupported(f"if-branches giving {name} different shapes", node)
+            scope.local[name] = _elementwise(lambda x, y: _if_else(cond, x, y), a, b)
+
+    def _run_while(self, body, scope: Scope, node) -> None:
+        for _ in range(100000):
+            cond = to_number(self.scalar(body["cond"], scope))
+            if cond is None:
+                raise self.unsupported("a while loop with a time-varying condition", node)
+            if not cond:
+                return
+            try:
+                self.run(body.get("stmts") or body.get("statements") or [], scope)
+            except _Break:
+                return
+        raise self.unsupported("a while loop that does not terminate", node)
+
+    # -- subscripts ------------------------------------------------------------------------
+    def subscript(self, value: Array, subs: list, scope: Scope, node) -> Array:
+        if not subs:
+            return value
+        if len(subs) > value.ndim:
+            raise ExportError(f"too many subscripts for an array of shape {value.shape} ({self.where(node)})")
+        index = tuple(self._subscript_index(s, value.shape[i], scope, node) for i, s in enumerate(subs))
+        if any(isinstance(i, np.ndarray) for i in index):
+            out = value
+            axis = 0
+            for i in index:
+                if isinstance(i, slice):
+                    axis += 1
+                    continue
+                out = np.take(out, i, axis=axis)
+                if isinstance(i, np.ndarray):
+                    axis += 1
+            return out
+        return arr(value[index])
+
+    def _subscript_index(self, sub: Any, size: int, scope: Scope, node):
+        (kind, body), = sub.items() if isinstance(sub, dict) else (("Colon", None),)
+        if kind == "Colon":
+            return slice(None)
+        if kind == "Index":
+            i = int(body["value"])
+        elif kind == "Expr":
+            value = self.eval(body["expr"], scope)
+            if value.ndim == 1:
+                out = np.array([self._check_index(_int(v, self, node), size, node) for v in value], dtype=int)
+                return out
+            i = _int(value.reshape(-1)[0], self, node)
+        else:
+            raise self.unsupported(f"subscript kind {kind}", node)
+        return self._check_index(i, size, node)
+
+    def _check_index(self, i: int, size: int, node) -> int:
+        if i == 0:
+            raise self.unsupported(
+                "subscript 0 (rumoca 0.9.13 lowers `end` to 0: write the index explicitly)", node)
+        if not 1 <= i <= size:
+            raise ExportError(f"subscript {i} out of range 1..{size} ({self.where(node)})")
+        return i - 1
+
+
+class TupleValue:
+    """The several outputs of a function call, or a tuple of equation targets."""
+
+    def __init__(self, items: list):
+        self.items = items
+
+
+class _Return(Exception):
+    pass
+
+
+class _Break(Exception):
+    pass
+
+
+def _int(x: Any, ev: Evaluator, node) -> int:
+    number = to_number(x)
+    if number is None or number != int(number):
+        raise ev.unsupported("a time-varying array subscript", node)
+    return int(number)
+
+
+def _as_matrix(value: Array) -> Array:
+    if value.ndim == 0:
+        return value.reshape(1, 1)
+    if value.ndim == 1:
+        return value.reshape(-1, 1)
+    return value
+
+
+def _modelica_mul(a: Array, b: Array) -> Array:
+    if a.ndim == 0 or b.ndim == 0:
+        return _elementwise(lambda x, y: x * y, a, b)
+    if a.ndim == 1 and b.ndim == 1:
+        if a.shape != b.shape:
+            raise ExportError(f"vector product of sizes {a.shape[0]} and {b.shape[0]}")
+        total: Any = 0.0
+        for x, y in zip(a, b):
+            total = total + x * y
+        return arr(total)
+    return arr(_matmul(a, b))
+
+
+def _matmul(a: Array, b: Array) -> Array:
+    a2 = a if a.ndim == 2 else a.reshape(1, -1)
+    b2 = b if b.ndim == 2 else b.reshape(-1, 1)
+    if a2.shape[1] != b2.shape[0]:
+        raise ExportError(f"matrix product of shapes {a.shape} and {b.shape}")
+    out = np.empty((a2.shape[0], b2.shape[1]), dtype=object)
+    for i in range(a2.shape[0]):
+        for j in range(b2.shape[1]):
+            total: Any = 0.0
+            for k in range(a2.shape[1]):
+                total = total + a2[i, k] * b2[k, j]
+            out[i, j] = total
+    if a.ndim == 1:
+        return out.reshape(-1)
+    if b.ndim == 1:
+        return out.reshape(-1)
+    return out
+
+
+def _matrix_power(m: Array, n: int) -> Array:
+    if n < 0:
+        raise ExportError("negative matrix power")
+    out = np.eye(m.shape[0]).astype(object)
+    for _ in range(n):
+        out = _matmul(out, m)
+    return out
+
+
+def _div(a, b):
+    na, nb = to_number(a), to_number(b)
+    if na is not None and nb is not None:
+        return na / nb if nb != 0 else (math.copysign(math.inf, na) if na else math.nan)
+    return a / b
+
+
+def _pow(a, b):
+    na, nb = to_number(a), to_number(b)
+    if na is not None and nb is not None:
+        try:
+            return na ** nb if not (na < 0 and nb != int(nb)) else math.nan
+        except (OverflowError, ZeroDivisionError):
+            return math.inf
+    if nb is not None and nb == int(nb) and 0 <= nb <= 4:
+        out = 1.0
+        for _ in range(int(nb)):
+            out = out * a
+        return out
+    if nb is not None:
+        return ca.power(a, nb)
+    return ca.power(a, b)
+
+
+def _fmax(a, b):
+    na, nb = to_number(a), to_number(b)
+    if na is not None and nb is not None:
+        return max(na, nb)
+    return ca.fmax(a, b)
+
+
+def _fmin(a, b):
+    na, nb = to_number(a), to_number(b)
+    if na is not None and nb is not None:
+        return min(na, nb)
+    return ca.fmin(a, b)
+
+
+def _if_else(cond, a, b):
+    number = to_number(cond)
+    if number is not None:
+        return a if number else b
+    return ca.if_else(cond, a, b)
+
+
+def _cmp(num_fn, sx_fn):
+    def fn(a, b):
+        na, nb = to_number(a), to_number(b)
+        if na is not None and nb is not None:
+            return 1.0 if num_fn(na, nb) else 0.0
+        return sx_fn(a, b)
+
+    return fn
+
+
+COMPARE = {
+    "Lt": _cmp(lambda a, b: a < b, lambda a, b: a < b),
+    "Le": _cmp(lambda a, b: a <= b, lambda a, b: a <= b),
+    "Gt": _cmp(lambda a, b: a > b, lambda a, b: a > b),
+    "Ge": _cmp(lambda a, b: a >= b, lambda a, b: a >= b),
+    "Eq": _cmp(lambda a, b: a == b, lambda a, b: a == b),
+    "Neq": _cmp(lambda a, b: a != b, lambda a, b: a != b),
+}
+
+
+def _and(a, b):
+    na, nb = to_number(a), to_number(b)
+    if na is not None and nb is not None:
+        return 1.0 if (na and nb) else 0.0
+    if na is not None:
+        return b if na else 0.0
+    if nb is not None:
+        return a if nb else 0.0
+    return ca.logic_and(a, b)
+
+
+def _or(a, b):
+    na, nb = to_number(a), to_number(b)
+    if na is not None and nb is not None:
+        return 1.0 if (na or nb) else 0.0
+    if na is not None:
+        return 1.0 if na else b
+    if nb is not None:
+        return 1.0 if nb else a
+    return ca.logic_or(a, b)
+
+
+def _not(a):
+    na = to_number(a)
+    if na is not None:
+        return 0.0 if na else 1.0
+    return ca.logic_not(a)
+
+
+def _find_span(node: Any) -> dict | None:
+    """The first span found in an expression tree (depth-first)."""
+    stack = [node]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, dict):
+            span = item.get("span")
+            if isinstance(span, dict) and "start" in span:
+                return span
+            stack.extend(reversed([v for v in item.values() if isinstance(v, (dict, list))]))
+        elif isinstance(item, list):
+            stack.extend(reversed(item))
+    return None
+
+
+def _find_name(node: Any) -> str | None:
+    stack = [node]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, dict):
+            if "VarRef" in item and isinstance(item["VarRef"], dict):
+                name = item["VarRef"].get("name")
+                return name.get("name") if isinstance(name, dict) else name
+            stack.extend(v for v in item.values() if isinstance(v, (dict, list)))
+        elif isinstance(item, list):
+            stack.extend(item)
+    return None

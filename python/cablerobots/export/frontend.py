@@ -1,0 +1,232 @@
+"""Modelica front end: rumoca 0.9.13 parses and flattens a model into its DAE dictionary.
+
+rumoca is used for flattening only (connect equations, arrays, modifiers, inheritance);
+everything after the flat DAE is ours (see :mod:`cablerobots.export.translate`).
+rumoca reads every ``.mo`` file next to the one it loads, so the library is copied into a
+folder of its own first. Spans in rumoca's output are byte offsets into a source identified
+by a hash; :class:`SourceMap` turns them back into ``file:line`` of the user's files.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import ExportError, InputError
+
+RUMOCA_VERSION = "0.9.13"
+
+
+@dataclass
+class Experiment:
+    """The ``experiment`` annotation of a model (FMI DefaultExperiment)."""
+
+    start_time: float | None = None
+    stop_time: float | None = None
+    tolerance: float | None = None
+    interval: float | None = None
+
+
+@dataclass
+class SourceMap:
+    """Maps rumoca spans (source hash, byte offsets) to ``path:line`` in the user's files."""
+
+    files: dict[Path, str]  # original path -> text
+    by_hash: dict[int, Path] = field(default_factory=dict)
+
+    def _file(self, span: dict, hint: str | None = None) -> Path | None:
+        path = self.by_hash.get(span.get("source"))
+        if path is None and len(self.files) == 1:
+            path = next(iter(self.files))  # a single file: every span is in it
+        return path or self._guess(span, hint)
+
+    def locate(self, span: dict | None, hint: str | None = None) -> str:
+        """``file:line`` of a span, or ``'?'`` where rumoca gave none.
+
+        ``hint`` (an identifier that must occur in the spanned text) resolves spans whose
+        source hash no token of the flat model named.
+        """
+        if not isinstance(span, dict) or "start" not in span:
+            return "?"
+        path = self._file(span, hint)
+        if path is None:
+            return "?"
+        text = self.files[path]
+        line = text.count("\n", 0, min(span["start"], len(text))) + 1
+        return f"{path.name}:{line}"
+
+    def text(self, span: dict | None) -> str | None:
+        """The source text a span covers, where its file is known."""
+        if not isinstance(span, dict):
+            return None
+        path = self._file(span)
+        if path is None:
+            return None
+        return self.files[path][span["start"]:span["end"]]
+
+    def _guess(self, span: dict, hint: str | None) -> Path | None:
+        candidates = [p for p, t in self.files.items() if len(t) >= span["end"]]
+        if hint:
+            key = hint.split(".")[-1].split("[")[0]
+            candidates = [p for p in candidates if key in self.files[p][span["start"]:span["end"]]]
+        return candidates[0] if len(candidates) == 1 else None
+
+
+@dataclass
+class FrontEndResult:
+    """What the front end hands to the translator."""
+
+    model: str
+    dae: dict[str, Any]
+    flat: dict[str, Any]
+    sources: SourceMap
+    experiment: Experiment
+    description: str
+    source_files: list[Path]
+
+
+def _library_files(library: Path) -> tuple[Path, list[Path]]:
+    """The file rumoca should load and every Modelica file of the library."""
+    if library.is_file():
+        if library.suffix != ".mo":
+            raise InputError(f"library {library} is not a .mo file or a package directory")
+        return library, [library]
+    if library.is_dir():
+        top = library / "package.mo"
+        if not top.is_file():
+            raise InputError(f"library directory {library} has no package.mo")
+        return top, sorted(library.rglob("*.mo"))
+    raise InputError(f"library {library} does not exist")
+
+
+def library_sources(library: Path | str) -> list[Path]:
+    """Every Modelica source file of a library (for staleness checks)."""
+    return _library_files(Path(library))[1]
+
+
+def flatten(library: Path | str, model: str) -> FrontEndResult:
+    """Flatten ``model`` of ``library`` (a ``.mo`` file or a package directory) with rumoca."""
+    import rumoca
+
+    library = Path(library).resolve()
+    top, files = _library_files(library)
+    if not re.fullmatch(r"[A-Za-z_]\w*(\.[A-Za-z_]\w*)*", model):
+        raise InputError(f"model name {model!r} is not a Modelica class name")
+    if rumoca.version().split("+")[0] != RUMOCA_VERSION:
+        raise ExportError(
+            f"rumoca {rumoca.version()} is installed, the builtin backend needs exactly "
+            f"{RUMOCA_VERSION} (its DAE format is internal)"
+        )
+    texts = {p: p.read_text(encoding="utf-8", errors="replace") for p in files}
+    with tempfile.TemporaryDirectory(prefix="cablerobots-rumoca-") as tmp:
+        # A folder of its own: rumoca also reads every sibling .mo file of what it loads.
+        isolated = Path(tmp) / "lib"
+        isolated.mkdir()
+        if library.is_dir():
+            shutil.copytree(library, isolated / library.name,
+                            ignore=shutil.ignore_patterns("*.fmu", "__pycache__"))
+            load = isolated / library.name / "package.mo"
+        else:
+            shutil.copy2(library, isolated / library.name)
+            load = isolated / library.name
+        try:
+            compiled = rumoca.Session().load(str(load), model=model)
+            dae = compiled.to_dict("dae")
+            flat = compiled.to_dict("flat")
+        except rumoca.RumocaError as err:
+            raise ExportError(f"{model}: Modelica front end (rumoca): {_first_line(err)}") from None
+        except BaseException as err:  # rumoca panics surface as pyo3 PanicException
+            if isinstance(err, (KeyboardInterrupt, SystemExit)):
+                raise
+            raise ExportError(f"{model}: Modelica front end (rumoca) crashed: {_first_line(err)}") from None
+    sources = SourceMap(files=texts)
+    _index_sources(flat, sources, isolated, library)
+    main_text = _class_text(texts, model)
+    return FrontEndResult(
+        model=model,
+        dae=dae,
+        flat=flat,
+        sources=sources,
+        experiment=_experiment(main_text),
+        description=flat.get("model_description") or _class_comment(main_text, model) or "",
+        source_files=files,
+    )
+
+
+def _first_line(err: BaseException) -> str:
+    text = str(err).strip() or type(err).__name__
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
+    return lines[0] if lines else text
+
+
+def _index_sources(flat: dict, sources: SourceMap, isolated: Path, library: Path) -> None:
+    """Learn source hash -> file from the tokens of the flat model, which carry file names."""
+
+    def original(file_name: str) -> Path | None:
+        name = Path(file_name)
+        for root in (isolated / library.name, isolated):
+            try:
+                rel = (name if name.is_absolute() else Path.cwd() / name).resolve().relative_to(root.resolve())
+            except ValueError:
+                continue
+            candidate = (library / rel) if library.is_dir() else library
+            if candidate in sources.files:
+                return candidate
+        # Fall back on the base name when it is unique.
+        matches = [p for p in sources.files if p.name == name.name]
+        return matches[0] if len(matches) == 1 else None
+
+    stack: list[tuple[Any, int | None]] = [(flat, None)]
+    while stack:
+        node, src = stack.pop()
+        if isinstance(node, dict):
+            span = node.get("source_span") or node.get("span")
+            if isinstance(span, dict) and "source" in span:
+                src = span["source"]
+            loc = node.get("location")
+            if isinstance(loc, dict) and "file_name" in loc and src is not None and src not in sources.by_hash:
+                path = original(loc["file_name"])
+                if path is not None:
+                    sources.by_hash[src] = path
+            stack.extend((v, src) for v in node.values() if isinstance(v, (dict, list)))
+        elif isinstance(node, list):
+            stack.extend((v, src) for v in node if isinstance(v, (dict, list)))
+
+
+def _class_text(texts: dict[Path, str], model: str) -> str:
+    """The source text of the class ``model`` (its last name component), or ''."""
+    short = model.split(".")[-1]
+    pattern = re.compile(
+        rf"\b(?:model|block|class)\s+{re.escape(short)}\b(.*?)\bend\s+{re.escape(short)}\s*;", re.S
+    )
+    for text in texts.values():
+        m = pattern.search(text)
+        if m:
+            return m.group(0)
+    return ""
+
+
+def _class_comment(text: str, model: str) -> str | None:
+    short = re.escape(model.split(".")[-1])
+    m = re.match(rf"\s*(?:model|block|class)\s+{short}\s*\"((?:[^\"\\]|\\.)*)\"", text)
+    return m.group(1) if m else None
+
+
+_NUMBER = r"([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)"
+
+
+def _experiment(text: str) -> Experiment:
+    m = re.search(r"experiment\s*\((.*?)\)", text, re.S)
+    if not m:
+        return Experiment()
+    args = m.group(1)
+
+    def get(name: str) -> float | None:
+        found = re.search(rf"\b{name}\s*=\s*{_NUMBER}", args)
+        return float(found.group(1)) if found else None
+
+    return Experiment(get("StartTime"), get("StopTime"), get("Tolerance"), get("Interval"))

@@ -1,0 +1,582 @@
+"""Translate rumoca's flat DAE into an explicit ODE in CasADi SX.
+
+The result, :class:`OdeModel`, holds the scalar variables of the FMU with their FMI roles
+and the symbolic functions the C code is generated from:
+
+- ``calc(p) -> cp``: calculated parameters from the independent ones;
+- ``start(p, cp) -> xs``: start values of the states;
+- ``init(t, u, p, cp, xs) -> x0``: the initialisation problem (initial equations, fixed
+  starts), sorted and solved like the model equations;
+- ``ode(t, x, u, p, cp) -> (xdot, z)``: derivatives and every algebraic variable;
+- ``checks(t, x, u, p, cp) -> ok``: the model's ``assert`` conditions.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from ..errors import ExportError, UnsupportedConstructError
+from . import blt
+from .expressions import Array, Evaluator, TupleValue, arr, scalars, to_number
+from .frontend import FrontEndResult
+
+# FMI roles of scalar variables.
+STATE, DERIVATIVE, ALGEBRAIC, OUTPUT, INPUT = "state", "derivative", "algebraic", "output", "input"
+PARAMETER, CALCULATED, CONSTANT = "parameter", "calculatedParameter", "constant"
+
+
+@dataclass
+class ScalarVariable:
+    """One scalar of the FMU interface."""
+
+    name: str
+    role: str
+    type: str = "Real"  # Real, Integer, Boolean
+    unit: str | None = None
+    description: str | None = None
+    start: float | None = None  # numeric start/value where it is a literal
+    exact_start: bool = False  # a state whose start the user may set before initialisation
+    state_index: int | None = None  # for derivatives: which state
+    index: int = -1  # position inside its role's vector (x, z, u, p, cp, constants)
+    min: float | None = None
+    max: float | None = None
+    nominal: float | None = None
+
+
+@dataclass
+class Assertion:
+    condition: ca.SX
+    message: str
+    level: str  # "error" or "warning"
+    where: str
+    parameters_only: bool
+
+
+@dataclass
+class OdeModel:
+    """An explicit ODE with everything the code generator needs."""
+
+    name: str
+    description: str
+    variables: list[ScalarVariable]
+    t: ca.SX
+    x: ca.SX
+    u: ca.SX
+    p: ca.SX
+    cp: ca.SX
+    xs: ca.SX
+    calc: ca.SX  # cp expressions in p
+    start: ca.SX  # xs expressions in p, cp
+    init: ca.SX  # x0 in t, u, p, cp, xs
+    xdot: ca.SX  # in t, x, u, p, cp
+    z: ca.SX  # in t, x, u, p, cp
+    assertions: list[Assertion] = field(default_factory=list)
+
+    def role(self, role: str) -> list[ScalarVariable]:
+        return [v for v in self.variables if v.role == role]
+
+
+def _scalar_names(base: str, dims: list[int]) -> list[str]:
+    if not dims:
+        return [base]
+    return [f"{base}[{','.join(str(i + 1) for i in idx)}]" for idx in np.ndindex(*dims)]
+
+
+def _dims(entry: dict) -> list[int]:
+    return [int(d) for d in entry.get("dims") or []]
+
+
+class Translator:
+    """Builds an :class:`OdeModel` from a :class:`FrontEndResult`."""
+
+    def __init__(self, front: FrontEndResult):
+        self.front = front
+        self.dae = front.dae
+        self.sources = front.sources
+        self.types = front.flat.get("variable_type_names", {})
+        self.variables: list[ScalarVariable] = []
+        self.t = ca.SX.sym("time")
+        # base name -> array of SX symbols / numbers, as the model equations see them
+        self.env: dict[str, Array] = {"time": arr(self.t)}
+        # parameters as bindings see them: expressions in the independent parameters
+        self.param_value: dict[str, Array] = {}
+        self.x_syms: list[ca.SX] = []
+        self.xd_syms: list[ca.SX] = []
+        self.z_syms: list[ca.SX] = []
+        self.u_syms: list[ca.SX] = []
+        self.p_syms: list[ca.SX] = []
+        self.cp_syms: list[ca.SX] = []
+        self.cp_exprs: list[Any] = []
+        self.x_base: dict[str, tuple[int, list[int]]] = {}  # state base -> (first index, dims)
+        self.xd_env: dict[str, Array] = {}
+        self.state_start_nodes: list[tuple[dict, str]] = []
+
+    # -- errors ----------------------------------------------------------------------------
+    def where(self, entry: dict) -> str:
+        return self.sources.locate(entry.get("source_span") or entry.get("span"), entry.get("name"))
+
+    # -- main ------------------------------------------------------------------------------
+    def translate(self) -> OdeModel:
+        self._refuse_events()
+        self._declare_parameters()
+        self._declare_unknowns()
+        equations = self._model_equations()
+        names = [v.name for v in self.variables if v.role == DERIVATIVE] + \
+                [v.name for v in self.variables if v.role in (ALGEBRAIC, OUTPUT)]
+        unknowns = self.xd_syms + self.z_syms
+        solution = blt.solve(equations, unknowns, names, "the model equations",
+                             on_unmatched=lambda e, v: self._explain_singular(equations, e, v, unknowns))
+        nx = len(self.x_syms)
+        xdot = ca.vertcat(*solution[:nx]) if nx else ca.SX(0, 1)
+        z = ca.vertcat(*solution[nx:]) if solution[nx:] else ca.SX(0, 1)
+        init = self._initialisation(equations)
+        assertions = self._assertions(dict(zip([s.name() for s in unknowns], solution)))
+        return OdeModel(
+            name=self.front.model,
+            description=self.front.description,
+            variables=self.variables,
+            t=self.t,
+            x=_vec(self.x_syms),
+            u=_vec(self.u_syms),
+            p=_vec(self.p_syms),
+            cp=_vec(self.cp_syms),
+            xs=_vec(self.xs_syms),
+            calc=_vec(self.cp_exprs),
+            start=_vec(self.start_exprs),
+            init=init,
+            xdot=xdot,
+            z=z,
+            assertions=assertions,
+        )
+
+    # -- events are not supported -----------------------------------------------------------
+    def _refuse_events(self) -> None:
+        dae = self.dae
+        for eq in dae.get("f_c") or []:
+            relation = eq.get("rhs")
+            text = self.sources.text(_span_of(relation)) or "a relation"
+            raise UnsupportedConstructError(
+                f"unsupported Modelica construct: event-generating relation `{text.strip()}` in "
+                f"{eq.get('origin', 'an equation')} ({self.sources.locate(_span_of(relation))}); "
+                "the builtin backend has no event handling: wrap smooth conditions in noEvent()"
+            )
+        for key, what in (("z", "discrete-time Real variables"), ("m", "discrete-valued variables"),
+                          ("f_z", "discrete equations"), ("f_m", "discrete equations")):
+            items = dae.get(key) or {}
+            if items:
+                first = next(iter(items.values())) if isinstance(items, dict) else items[0]
+                name = first.get("name", "") if isinstance(first, dict) else ""
+                raise UnsupportedConstructError(
+                    f"unsupported Modelica construct: {what} ({name}, {self.where(first) if isinstance(first, dict) else '?'}); "
+                    "the builtin backend handles continuous-time models only"
+                )
+        for action in dae.get("event_actions") or []:
+            kind = action.get("kind") or {}
+            if isinstance(kind, dict) and "Assert" in kind:
+                continue  # asserts are taken from the flat model, where they are intact
+            raise UnsupportedConstructError(
+                f"unsupported Modelica construct: when-clause or event action ({action.get('origin', '?')})"
+            )
+        if dae.get("scheduled_time_events"):
+            raise UnsupportedConstructError("unsupported Modelica construct: time events")
+
+    # -- parameters ------------------------------------------------------------------------
+    def _declare_parameters(self) -> None:
+        entries = {**(self.dae.get("constants") or {}), **(self.dae.get("p") or {})}
+        self._param_entries = entries
+        self._resolving: set[str] = set()
+        evaluator = Evaluator(self._binding_lookup, self.dae.get("functions") or {}, self.sources)
+        self._binding_eval = evaluator
+        for name in entries:
+            self._resolve_parameter(name)
+
+    def _binding_lookup(self, name: str) -> Array | None:
+        if name in self.param_value:
+            return self.param_value[name]
+        if name in self._param_entries:
+            return self._resolve_parameter(name)
+        return None
+
+    def _resolve_parameter(self, name: str) -> Array:
+        if name in self.param_value:
+            return self.param_value[name]
+        entry = self._param_entries[name]
+        if name in self._resolving:
+            raise ExportError(f"parameter {name} depends on itself ({self.where(entry)})")
+        if entry.get("fixed") is False and entry.get("origin") != "generated":
+            raise UnsupportedConstructError(
+                f"unsupported Modelica construct: parameter {name} with fixed=false ({self.where(entry)})"
+            )
+        self._resolving.add(name)
+        try:
+            dims = _dims(entry)
+            value = self._binding_eval.eval(entry["start"]) if entry.get("start") is not None else arr(0.0)
+            value = _broadcast(value, dims, name, self.where(entry))
+        finally:
+            self._resolving.discard(name)
+        vtype = self.types.get(name, "Real")
+        numeric = [to_number(v) for v in scalars(value)]
+        constant_binding = all(n is not None for n in numeric)
+        tunable = bool(entry.get("is_tunable")) and entry.get("causality") != "calculatedParameter"
+        names = _scalar_names(name, dims)
+        common = dict(type=vtype if vtype in ("Real", "Integer", "Boolean") else "Real",
+                      unit=entry.get("unit"), description=entry.get("description"),
+                      min=_num(entry.get("min")), max=_num(entry.get("max")),
+                      nominal=_num(entry.get("nominal")))
+        if constant_binding and not tunable:
+            out = arr(numeric).reshape(dims) if dims else arr(numeric[0])
+            for n, v in zip(names, numeric):
+                self.variables.append(ScalarVariable(n, CONSTANT, start=v, **common))
+            self.param_value[name] = out
+            self.env[name] = out
+        elif constant_binding:
+            syms = []
+            for n, v in zip(names, numeric):
+                sym = ca.SX.sym(n)
+                self.variables.append(ScalarVariable(n, PARAMETER, start=v, index=len(self.p_syms), **common))
+                self.p_syms.append(sym)
+                syms.append(sym)
+            out = np.array(syms, dtype=object).reshape(dims) if dims else arr(syms[0])
+            self.param_value[name] = out
+            self.env[name] = out
+        else:
+            exprs = scalars(value)
+            syms = []
+            for n, e in zip(names, exprs):
+                sym = ca.SX.sym(n)
+                self.variables.append(ScalarVariable(n, CALCULATED, index=len(self.cp_syms), **common))
+                self.cp_syms.append(sym)
+                self.cp_exprs.append(e)
+                syms.append(sym)
+            self.param_value[name] = value
+            self.env[name] = np.array(syms, dtype=object).reshape(dims) if dims else arr(syms[0])
+        return self.param_value[name]
+
+    # -- states, algebraics, inputs --------------------------------------------------------
+    def _declare_unknowns(self) -> None:
+        dae = self.dae
+        self.xs_syms: list[ca.SX] = []
+        self.start_exprs: list[Any] = []
+        start_eval = Evaluator(self._env_lookup, dae.get("functions") or {}, self.sources)
+        states = []
+        for name, entry in (dae.get("x") or {}).items():
+            dims = _dims(entry)
+            first = len(self.x_syms)
+            self.x_base[name] = (first, dims)
+            syms, dsyms = [], []
+            for n in _scalar_names(name, dims):
+                syms.append(ca.SX.sym(n))
+                dsyms.append(ca.SX.sym(f"der({n})"))
+            self.x_syms += syms
+            self.xd_syms += dsyms
+            self.env[name] = np.array(syms, dtype=object).reshape(dims) if dims else arr(syms[0])
+            self.xd_env[name] = np.array(dsyms, dtype=object).reshape(dims) if dims else arr(dsyms[0])
+            states.append((name, entry, dims))
+        self._check_state_types(states)
+        for name, entry, dims in states:
+            start = start_eval.eval(entry["start"]) if entry.get("start") is not None else arr(0.0)
+            start = _broadcast(start, dims, name, self.where(entry))
+            for n, s in zip(_scalar_names(name, dims), scalars(start)):
+                number = _numeric_start(s)
+                self.variables.append(ScalarVariable(
+                    n, STATE, unit=entry.get("unit"), description=entry.get("description"),
+                    start=number, exact_start=number is not None, index=len(self.xs_syms),
+                    min=_num(entry.get("min")), max=_num(entry.get("max")),
+                    nominal=_num(entry.get("nominal"))))
+                self.xs_syms.append(ca.SX.sym(f"start({n})"))
+                self.start_exprs.append(s)
+        for k, state in enumerate([v for v in self.variables if v.role == STATE]):
+            self.variables.append(ScalarVariable(
+                f"der({state.name})", DERIVATIVE, unit=_der_unit(state.unit),
+                description=f"der({state.description})" if state.description else None,
+                state_index=k, index=k))
+        for key, role in (("y", ALGEBRAIC), ("w", OUTPUT)):
+            for name, entry in (dae.get(key) or {}).items():
+                self._declare_algebraic(name, entry, role if entry.get("causality") != "output" else OUTPUT)
+        for name, entry in (dae.get("u") or {}).items():
+            dims = _dims(entry)
+            start = start_eval.eval(entry["start"]) if entry.get("start") is not None else arr(0.0)
+            start = _broadcast(start, dims, name, self.where(entry))
+            syms = []
+            for n, s in zip(_scalar_names(name, dims), scalars(start)):
+                value = to_number(s)
+                if value is None:
+                    raise UnsupportedConstructError(
+                        f"unsupported Modelica construct: input {name} with a parameter-dependent "
+                        f"start value ({self.where(entry)})")
+                sym = ca.SX.sym(n)
+                syms.append(sym)
+                self.variables.append(ScalarVariable(
+                    n, INPUT, type=self.types.get(name, "Real"), unit=entry.get("unit"),
+                    description=entry.get("description"), start=value, index=len(self.u_syms),
+                    min=_num(entry.get("min")), max=_num(entry.get("max"))))
+                self.u_syms.append(sym)
+            self.env[name] = np.array(syms, dtype=object).reshape(dims) if dims else arr(syms[0])
+
+    def _check_state_types(self, states) -> None:
+        for name, entry, _ in states:
+            if self.types.get(name, "Real") != "Real":
+                raise UnsupportedConstructError(
+                    f"unsupported Modelica construct: der() of {self.types[name]} variable {name} ({self.where(entry)})")
+
+    def _declare_algebraic(self, name: str, entry: dict, role: str) -> None:
+        dims = _dims(entry)
+        vtype = self.types.get(name, "Real")
+        if vtype != "Real":
+            raise UnsupportedConstructError(
+                f"unsupported Modelica construct: time-varying {vtype} variable {name} "
+                f"({self.where(entry)}); the builtin backend supports Real variables only")
+        syms = []
+        for n in _scalar_names(name, dims):
+            sym = ca.SX.sym(n)
+            syms.append(sym)
+            self.variables.append(ScalarVariable(
+                n, role, unit=entry.get("unit"), description=entry.get("description"),
+                index=len(self.z_syms), min=_num(entry.get("min")), max=_num(entry.get("max")),
+                nominal=_num(entry.get("nominal"))))
+            self.z_syms.append(sym)
+        self.env[name] = np.array(syms, dtype=object).reshape(dims) if dims else arr(syms[0])
+
+    def _env_lookup(self, name: str) -> Array | None:
+        return self.env.get(name)
+
+    # -- equations -------------------------------------------------------------------------
+    def _der(self, value: Array, node: Any) -> Array:
+        """der() of an expression of states, parameters and time (chain rule)."""
+        x = _vec(self.x_syms)
+        xd = _vec(self.xd_syms)
+        z = _vec(self.z_syms + self.u_syms)
+        out = np.empty(value.shape, dtype=object)
+        for idx in np.ndindex(value.shape):
+            e = value[idx]
+            if to_number(e) is not None:
+                out[idx] = 0.0
+                continue
+            if z.numel() and ca.depends_on(e, z):
+                raise UnsupportedConstructError(
+                    f"unsupported Modelica construct: der() of a non-state expression "
+                    f"`{self.sources.text(_span_of(node)) or e}` ({self._eval.where(node)}); "
+                    "index reduction is not supported: differentiate by hand or make it a state")
+            dt = ca.jacobian(e, self.t)
+            out[idx] = (ca.jtimes(e, x, xd) if x.numel() else 0.0) + dt
+        return out
+
+    def _model_equations(self) -> list[blt.Equation]:
+        self._eval = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources, der=self._der)
+        equations: list[blt.Equation] = []
+        for eq in self.dae.get("f_x") or []:
+            equations += self._scalar_equations(eq, self._eval)
+        return equations
+
+    def _scalar_equations(self, eq: dict, evaluator: Evaluator) -> list[blt.Equation]:
+        origin = eq.get("origin", "equation")
+        where = evaluator.where(eq.get("rhs"))
+        if eq.get("lhs"):
+            target = eq["lhs"]
+            name = target.get("name") if isinstance(target, dict) else target
+            lhs = self._lookup_scalarised(name, evaluator, eq)
+            rhs = evaluator.eval(eq["rhs"])
+            residuals = _residuals(lhs, rhs, origin, where)
+        else:
+            residuals = self._residual(eq["rhs"], evaluator, origin, where)
+        count = eq.get("scalar_count")
+        if count is not None and count != len(residuals):
+            raise ExportError(f"{origin} ({where}): {len(residuals)} scalar equations, rumoca expects {count}")
+        out = []
+        for k, r in enumerate(residuals):
+            if isinstance(r, str):
+                raise ExportError(f"{origin} ({where}): a String in an equation")
+            number = to_number(r)
+            if number is not None:
+                if abs(number) > 1e-12:
+                    raise ExportError(f"{origin} ({where}) is inconsistent: residual {number:g} without unknowns")
+                continue  # an identity between constants
+            label = origin if len(residuals) == 1 else f"{origin} [{k + 1}]"
+            out.append(blt.Equation(ca.SX(r), label, where))
+        return out
+
+    def _residual(self, node: dict, evaluator: Evaluator, origin: str, where: str) -> list:
+        body = node.get("Binary") if isinstance(node, dict) else None
+        if body and body.get("op") == "Sub" and "Tuple" in body["lhs"]:
+            lhs = evaluator.eval_multi(body["lhs"])
+            rhs = evaluator.eval_multi(body["rhs"])
+            if not isinstance(rhs, TupleValue):
+                rhs = TupleValue([rhs])
+            out = []
+            for a, b in zip(lhs.items, rhs.items):
+                if a is not None:
+                    out += _residuals(a, b, origin, where)
+            return out
+        return scalars(evaluator.eval(node))
+
+    def _lookup_scalarised(self, name: str, evaluator: Evaluator, eq: dict) -> Array:
+        """A target like ``x`` or ``x[2]`` of rumoca's initial equations."""
+        if name in self.env:
+            return self.env[name]
+        base, _, rest = name.partition("[")
+        if base in self.env and rest.endswith("]"):
+            index = tuple(int(i) - 1 for i in rest[:-1].split(","))
+            return arr(self.env[base][index])
+        raise ExportError(f"unknown equation target {name} ({evaluator.where(eq.get('rhs'))})")
+
+    def _explain_singular(self, equations, bad_eqs, bad_vars, unknowns) -> None:
+        """Turn a structurally singular system into the likely modelling mistake."""
+        x = _vec(self.x_syms)
+        for e in bad_eqs:
+            residual = equations[e].residual
+            if not any(ca.depends_on(residual, u) for u in unknowns) and x.numel() and ca.depends_on(residual, x):
+                states = [s.name() for s in ca.symvar(residual) if s.name() in {v.name() for v in self.x_syms}]
+                raise UnsupportedConstructError(
+                    f"unsupported Modelica construct: der() of a non-state: {', '.join(states)} is fixed by "
+                    f"an algebraic equation ({equations[e].origin}, {equations[e].where}) and also "
+                    "differentiated; index reduction is not supported")
+
+    # -- initialisation --------------------------------------------------------------------
+    def _initialisation(self, model_equations: list[blt.Equation]) -> ca.SX:
+        """x0 from the initial equations, the fixed starts, and start values where needed."""
+        nx = len(self.x_syms)
+        if nx == 0:
+            return ca.SX(0, 1)
+        evaluator = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources, der=self._init_der)
+        state_names = [v.name for v in self.variables if v.role == STATE]
+        index_of_state = {n: i for i, n in enumerate(state_names)}
+        user_equations: list[blt.Equation] = []
+        fixed: set[int] = set()
+        for eq in self.dae.get("initial_equations") or []:
+            origin = eq.get("origin", "")
+            if origin.startswith("fixed start initialization for "):
+                base = origin[len("fixed start initialization for "):]
+                first, dims = self.x_base.get(base, (None, None))
+                if first is not None:
+                    fixed.update(range(first, first + int(np.prod(dims or [1]))))
+                    continue
+            user_equations += self._scalar_equations(eq, evaluator)
+        # Unknowns of the initial system: states, derivatives, algebraics.
+        unknowns = self.x_syms + self.xd_syms + self.z_syms
+        start_eq = [blt.Equation(self.x_syms[i] - self.xs_syms[i], f"start value of {state_names[i]}", "start")
+                    for i in range(nx)]
+        chosen = sorted(fixed)
+        base = model_equations + user_equations
+        # Add start equations for as many remaining states as the system lacks equations.
+        missing = len(unknowns) - len(base) - len(chosen)
+        if missing > 0:
+            rows = blt.incidence(base + [start_eq[i] for i in chosen], unknowns)
+            size = int(np.sum(blt.match(rows, len(unknowns)) >= 0))
+            for i in range(nx):
+                if missing == 0:
+                    break
+                if i in fixed:
+                    continue
+                trial = rows + [blt.incidence([start_eq[i]], unknowns)[0]]
+                new_size = int(np.sum(blt.match(trial, len(unknowns)) >= 0))
+                if new_size > size:
+                    rows, size = trial, new_size
+                    chosen.append(i)
+                    missing -= 1
+        equations = base + [start_eq[i] for i in sorted(chosen)]
+        for i, var in enumerate(v for v in self.variables if v.role == STATE):
+            var.exact_start = var.exact_start and i in chosen
+        names = state_names + [f"der({n})" for n in state_names] + \
+            [v.name for v in self.variables if v.role in (ALGEBRAIC, OUTPUT)]
+        solution = blt.solve(equations, unknowns, names, "the initialisation problem")
+        return ca.vertcat(*solution[:nx])
+
+    def _init_der(self, value: Array, node: Any) -> Array:
+        """In initial equations der(x) is an unknown like any other."""
+        return self._der(value, node)
+
+    # -- assertions ------------------------------------------------------------------------
+    def _assertions(self, solved: dict[str, ca.SX]) -> list[Assertion]:
+        out = []
+        asserts = list(self.front.flat.get("assert_equations") or [])
+        if not asserts:
+            return out
+        evaluator = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources)
+        z_syms = self.z_syms + self.xd_syms
+        z_vec = _vec(z_syms)
+        values = _vec([solved[s.name()] for s in z_syms])
+        runtime = _vec(self.x_syms + self.u_syms + [self.t])
+        for item in asserts:
+            where = evaluator.where(item.get("condition"))
+            cond = evaluator.scalar(item["condition"])
+            message_node = item.get("message")
+            try:
+                message = str(evaluator.scalar(message_node)) if message_node else "assertion failed"
+            except ExportError:
+                message = self.sources.text(_span_of(message_node)) or "assertion failed"
+            number = to_number(cond)
+            if number is not None:
+                if not number and (item.get("level") or "error") != "warning":
+                    raise ExportError(f"assertion fails for the default parameters: {message} ({where})")
+                continue
+            cond = ca.SX(cond)
+            if z_vec.numel():
+                cond = ca.substitute(cond, z_vec, values)
+            level = str(item.get("level") or "error").lower()
+            out.append(Assertion(cond, message, "warning" if "warning" in level else "error", where,
+                                 not (runtime.numel() and ca.depends_on(cond, runtime))))
+        return out
+
+
+def translate(front: FrontEndResult) -> OdeModel:
+    """Translate a flattened model into an explicit ODE (see module docstring)."""
+    return Translator(front).translate()
+
+
+# -- helpers -------------------------------------------------------------------------------
+def _vec(items: list) -> ca.SX:
+    if not items:
+        return ca.SX(0, 1)
+    return ca.vertcat(*[ca.SX(i) for i in items])
+
+
+def _num(node: Any) -> float | None:
+    if node is None:
+        return None
+    if isinstance(node, (int, float)):
+        return float(node)
+    if isinstance(node, dict) and "Literal" in node:
+        (kind, value), = node["Literal"]["value"].items()
+        return float(value) if kind in ("Real", "Integer") else None
+    return None
+
+
+def _numeric_start(value: Any) -> float | None:
+    return to_number(value)
+
+
+def _der_unit(unit: str | None) -> str | None:
+    if not unit:
+        return None
+    return f"{unit}/s" if "/" not in unit else f"({unit})/s"
+
+
+def _broadcast(value: Array, dims: list[int], name: str, where: str) -> Array:
+    value = arr(value)
+    if list(value.shape) == list(dims):
+        return value
+    if value.ndim == 0 and dims:
+        out = np.empty(dims, dtype=object)
+        out[...] = value[()]
+        return out
+    raise ExportError(f"{name}: value of shape {value.shape} for a variable of shape {tuple(dims)} ({where})")
+
+
+def _residuals(lhs: Any, rhs: Any, origin: str, where: str) -> list:
+    lhs, rhs = arr(lhs), arr(rhs)
+    if lhs.shape != rhs.shape:
+        if rhs.ndim == 0:
+            rhs = _broadcast(rhs, list(lhs.shape), origin, where)
+        else:
+            raise ExportError(f"{origin} ({where}): sides of shape {lhs.shape} and {rhs.shape}")
+    return [a - b for a, b in zip(scalars(lhs), scalars(rhs))]
+
+
+def _span_of(node: Any) -> dict | None:
+    from .expressions import _find_span
+
+    return _find_span(node)
