@@ -1,0 +1,181 @@
+"""Inverse kinematics and the structure matrix of a cable robot (CABLAR by default).
+
+For a platform pose (position r of the platform reference point in the world frame, m, and
+orientation rpy, rad, see :mod:`cablerobots.geometry` for the convention R = Rz·Ry·Rx),
+cable i runs from its platform attachment point a_i = r + R·pP_i to its pulley point bB_i:
+
+    c_i = bB_i - a_i          (cable vector, m)
+    l_i = |c_i|               (geometric length, m; straight cable, no sag, pulley radius 0)
+    u_i = c_i / l_i           (unit vector pointing from the platform to the pulley)
+
+A cable under tension T_i >= 0 pulls the platform along +u_i. The 6 x n structure matrix
+
+    A = [ u_1            ...  u_n            ]
+        [ (R pP_1) x u_1 ...  (R pP_n) x u_n ]
+
+maps tensions to the wrench the cables apply on the platform, [force; moment about r],
+world frame: ``w_cables = A @ T``.
+
+Sign convention (checked in tests/test_kinematics.py): for a small platform twist
+(δr, δφ), with δφ the small rotation vector in the world frame (R -> exp([δφ]x)·R),
+
+    δl = -Aᵀ · [δr; δφ],
+
+i.e. moving the platform along a cable shortens it. With rpy coordinates,
+δφ = E(rpy)·δrpy (:func:`cablerobots.geometry.euler_rate_matrix`), so
+dl/d(r, rpy) = -Aᵀ · blockdiag(I, E) (:func:`length_jacobian_rpy`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from cablerobots.errors import InputError
+from cablerobots.geometry import CablarGeometry, euler_rate_matrix, rotation_from_rpy
+
+# A cable shorter than this has no defined direction (platform point on the pulley), m.
+_MIN_CABLE_LENGTH_M = 1e-9
+
+
+@dataclass(frozen=True)
+class CableState:
+    """Inverse-kinematics result for one pose (n cables).
+
+    Attributes
+    ----------
+    position_m
+        Platform reference point r, world frame, shape (3,), m.
+    rpy_rad
+        Platform orientation (roll, pitch, yaw), rad.
+    rotation
+        R = Rz(yaw)·Ry(pitch)·Rx(roll), shape (3, 3).
+    attachment_points_m
+        a_i = r + R·pP_i, world frame, shape (n, 3), m.
+    lever_arms_m
+        R·pP_i (attachment point relative to r, world frame), shape (n, 3), m.
+    cable_vectors_m
+        c_i = bB_i - a_i, shape (n, 3), m.
+    lengths_m
+        |c_i|, shape (n,), m.
+    unit_vectors
+        c_i / |c_i|, shape (n, 3), from the platform towards the pulley.
+    structure_matrix
+        A, shape (6, n): ``A @ T`` is the cable wrench [force N; moment about r N·m].
+    """
+
+    position_m: np.ndarray
+    rpy_rad: np.ndarray
+    rotation: np.ndarray
+    attachment_points_m: np.ndarray
+    lever_arms_m: np.ndarray
+    cable_vectors_m: np.ndarray
+    lengths_m: np.ndarray
+    unit_vectors: np.ndarray
+    structure_matrix: np.ndarray
+
+
+def _pose_vector(values: ArrayLike, name: str) -> np.ndarray:
+    """A finite float (3,) vector, or InputError naming it."""
+    vector = np.asarray(values, dtype=float)
+    if vector.shape != (3,):
+        raise InputError(f"{name} must have 3 components, got shape {vector.shape}")
+    if not np.all(np.isfinite(vector)):
+        raise InputError(f"{name} must be finite, got {vector.tolist()}")
+    return vector
+
+
+def structure_matrix(unit_vectors: ArrayLike, lever_arms_m: ArrayLike) -> np.ndarray:
+    """The 6 x n structure matrix with columns [u_i; (R pP_i) x u_i].
+
+    Parameters
+    ----------
+    unit_vectors
+        u_i, shape (n, 3), platform -> pulley.
+    lever_arms_m
+        R·pP_i in the world frame, shape (n, 3), m.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (6, n).
+    """
+    u = np.asarray(unit_vectors, dtype=float)
+    arms = np.asarray(lever_arms_m, dtype=float)
+    return np.vstack([u.T, np.cross(arms, u).T])
+
+
+def inverse_kinematics(
+    position_m: ArrayLike,
+    rpy_rad: ArrayLike = (0.0, 0.0, 0.0),
+    geometry: CablarGeometry | None = None,
+) -> CableState:
+    """Cable vectors, lengths, unit vectors and structure matrix for a platform pose.
+
+    Parameters
+    ----------
+    position_m
+        Platform reference point r in the **world** frame, shape (3,), m. (For Table 4
+        coordinates use ``geometry.world_from_table`` first: world x = 0.4 + x_table.)
+    rpy_rad
+        (roll, pitch, yaw), rad.
+    geometry
+        Robot geometry; default :class:`CablarGeometry` (Tables 1 and 2).
+
+    Returns
+    -------
+    CableState
+
+    Raises
+    ------
+    InputError
+        If the pose is not a finite 3-vector pair or a cable has zero length.
+    """
+    geometry = CablarGeometry() if geometry is None else geometry
+    position = _pose_vector(position_m, "platform position")
+    angles = _pose_vector(rpy_rad, "platform roll/pitch/yaw")
+    rotation = rotation_from_rpy(angles)
+    lever_arms = geometry.platform_points_m @ rotation.T
+    attachment_points = position + lever_arms
+    cable_vectors = geometry.pulley_points_m - attachment_points
+    lengths = np.linalg.norm(cable_vectors, axis=1)
+    if np.any(lengths < _MIN_CABLE_LENGTH_M):
+        cable = int(np.argmin(lengths)) + 1
+        raise InputError(
+            f"pose ({position[0]:.4g}, {position[1]:.4g}, {position[2]:.4g}) m puts the "
+            f"attachment point of cable {cable} on its pulley"
+        )
+    unit_vectors = cable_vectors / lengths[:, None]
+    return CableState(
+        position_m=position,
+        rpy_rad=angles,
+        rotation=rotation,
+        attachment_points_m=attachment_points,
+        lever_arms_m=lever_arms,
+        cable_vectors_m=cable_vectors,
+        lengths_m=lengths,
+        unit_vectors=unit_vectors,
+        structure_matrix=structure_matrix(unit_vectors, lever_arms),
+    )
+
+
+def cable_lengths(
+    position_m: ArrayLike,
+    rpy_rad: ArrayLike = (0.0, 0.0, 0.0),
+    geometry: CablarGeometry | None = None,
+) -> np.ndarray:
+    """Geometric cable lengths |bB_i - r - R·pP_i| for one pose, shape (n,), m."""
+    return inverse_kinematics(position_m, rpy_rad, geometry).lengths_m
+
+
+def length_jacobian_rpy(state: CableState) -> np.ndarray:
+    """d(lengths)/d(x, y, z, roll, pitch, yaw) = -Aᵀ·blockdiag(I, E(rpy)), shape (n, 6).
+
+    Units: dimensionless for the position columns, m/rad for the angle columns.
+    """
+    blocks = np.zeros((6, 6))
+    blocks[:3, :3] = np.eye(3)
+    blocks[3:, 3:] = euler_rate_matrix(state.rpy_rad)
+    return -state.structure_matrix.T @ blocks

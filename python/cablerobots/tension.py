@@ -1,0 +1,287 @@
+"""Tension distribution: cable tensions that hold (or accelerate) the platform.
+
+Given the structure matrix A of a pose (:mod:`cablerobots.kinematics`) and the wrench the
+cables must supply, find T (n,) with
+
+    A·T = w_required,   t_min <= T <= t_max,   minimising ||T - t_ref||²,
+
+a strictly convex quadratic program solved with ``quadprog`` (Goldfarb-Idnani dual method).
+The equality residual is checked after solving.
+
+Required wrench (Newton-Euler about the platform reference point, taken as the centre of
+mass; world frame, z up):
+
+    force  = m·(a - g)                       N
+    moment = I_O·α + ω x (I_O·ω)             N·m,   I_O = R·I_P·Rᵀ
+
+so that for a static pose it is just [-m·g; 0] = [0, 0, m·9.81, 0, 0, 0].
+
+Reference tension t_ref: the default is ``"floor"`` (t_ref = t_min), i.e. the smallest
+tensions above the floor that balance the platform. This keeps the elastic stretch that the
+feed-forward winch commands must compensate small and matches the 6 N minimum tension of
+the paper's sag experiment. ``"mid"`` ((t_min + t_max)/2) gives stiffer, far more tensioned
+cables. With the CABLAR defaults (15 kg, box inertia, [6, 500] N) the static tensions at the
+13 points of Table 4 lie between 6 N and about 78 N for ``"floor"``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import quadprog
+from numpy.typing import ArrayLike
+
+from cablerobots.errors import InputError
+from cablerobots.geometry import CablarGeometry, rotation_from_rpy
+from cablerobots.kinematics import CableState, inverse_kinematics
+
+#: Default tension floor, N: the minimum tension of the paper's sag experiment.
+DEFAULT_T_MIN_N = 6.0
+#: Default tension ceiling, N.
+DEFAULT_T_MAX_N = 500.0
+
+# Relative tolerance on the equality residual ||A·T - w||_inf / (1 + ||w||_inf): quadprog is
+# exact to ~1e-12 on well-conditioned poses; anything above this signals ill-conditioning.
+_RESIDUAL_RTOL = 1e-7
+# Bounds may be violated by rounding only, N.
+_BOUND_ATOL_N = 1e-7
+
+
+class _Infeasible(Exception):
+    """Internal: no tension vector satisfies the constraints."""
+
+
+@dataclass(frozen=True)
+class TensionSolution:
+    """Tensions for one pose.
+
+    Attributes
+    ----------
+    tensions_n
+        T, shape (n,), N, within [t_min, t_max].
+    required_wrench
+        w_required, shape (6,), [N; N·m], world frame.
+    residual
+        max |A·T - w_required|, N or N·m.
+    cable_state
+        The inverse-kinematics result of the pose (lengths, unit vectors, A).
+    """
+
+    tensions_n: np.ndarray
+    required_wrench: np.ndarray
+    residual: float
+    cable_state: CableState
+
+
+def required_wrench(
+    rpy_rad: ArrayLike = (0.0, 0.0, 0.0),
+    geometry: CablarGeometry | None = None,
+    linear_acceleration_m_s2: ArrayLike | None = None,
+    angular_velocity_rad_s: ArrayLike | None = None,
+    angular_acceleration_rad_s2: ArrayLike | None = None,
+) -> np.ndarray:
+    """The wrench the cables must apply: [m·(a - g); I·α + ω x I·ω], world frame.
+
+    Parameters
+    ----------
+    rpy_rad
+        Platform orientation (rotates the platform-frame inertia into the world frame), rad.
+    geometry
+        Supplies mass, inertia and gravity; default :class:`CablarGeometry`.
+    linear_acceleration_m_s2, angular_velocity_rad_s, angular_acceleration_rad_s2
+        Platform motion (world frame); ``None`` means zero (static equilibrium).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (6,): force N, moment about the reference point N·m.
+    """
+    geometry = CablarGeometry() if geometry is None else geometry
+    zeros = np.zeros(3)
+    acc = zeros if linear_acceleration_m_s2 is None else np.asarray(linear_acceleration_m_s2, float)
+    omega = zeros if angular_velocity_rad_s is None else np.asarray(angular_velocity_rad_s, float)
+    alpha = (
+        zeros
+        if angular_acceleration_rad_s2 is None
+        else np.asarray(angular_acceleration_rad_s2, float)
+    )
+    rotation = rotation_from_rpy(rpy_rad)
+    inertia_world = rotation @ geometry.platform_inertia_kg_m2 @ rotation.T
+    force = geometry.platform_mass_kg * (acc - geometry.gravity_m_s2)
+    moment = inertia_world @ alpha + np.cross(omega, inertia_world @ omega)
+    return np.concatenate([force, moment])
+
+
+def _reference_tensions(
+    t_ref: str | float | ArrayLike, t_min: float, t_max: float, n: int
+) -> np.ndarray:
+    """t_ref as an (n,) array: ``"floor"`` -> t_min, ``"mid"`` -> (t_min + t_max)/2, or values."""
+    if isinstance(t_ref, str):
+        if t_ref == "floor":
+            return np.full(n, t_min)
+        if t_ref == "mid":
+            return np.full(n, 0.5 * (t_min + t_max))
+        raise InputError(f"unknown reference tension {t_ref!r}: use 'floor', 'mid' or newtons")
+    reference = np.broadcast_to(np.asarray(t_ref, dtype=float), (n,)).copy()
+    if not np.all(np.isfinite(reference)):
+        raise InputError("reference tensions must be finite")
+    return reference
+
+
+def _check_bounds(t_min: float, t_max: float) -> None:
+    if not (np.isfinite(t_min) and np.isfinite(t_max) and 0.0 <= t_min <= t_max):
+        raise InputError(
+            f"tension bounds must satisfy 0 <= t_min <= t_max, got [{t_min}, {t_max}] N"
+        )
+
+
+def _solve_qp(
+    a: np.ndarray, wrench: np.ndarray, t_min: float, t_max: float, reference: np.ndarray
+) -> np.ndarray:
+    """min ||T - ref||² s.t. A·T = w, t_min <= T <= t_max; raises _Infeasible."""
+    n = a.shape[1]
+    # quadprog: minimise 1/2 xᵀGx - aᵀx subject to Cᵀx >= b, the first meq rows equalities.
+    constraints = np.hstack([a.T, np.eye(n), -np.eye(n)])
+    bounds = np.concatenate([wrench, np.full(n, t_min), np.full(n, -t_max)])
+    try:
+        solution = quadprog.solve_qp(np.eye(n), reference, constraints, bounds, a.shape[0])[0]
+    except ValueError as exc:  # "constraints are inconsistent, no solution"
+        raise _Infeasible(str(exc)) from exc
+    if np.any(solution < t_min - _BOUND_ATOL_N) or np.any(solution > t_max + _BOUND_ATOL_N):
+        raise _Infeasible("bounds violated")
+    return np.clip(solution, t_min, t_max)
+
+
+def _residual(a: np.ndarray, tensions: np.ndarray, wrench: np.ndarray) -> float:
+    return float(np.max(np.abs(a @ tensions - wrench)))
+
+
+def distribute_tensions(
+    structure_matrix: ArrayLike,
+    wrench: ArrayLike,
+    t_min_n: float = DEFAULT_T_MIN_N,
+    t_max_n: float = DEFAULT_T_MAX_N,
+    t_ref: str | float | ArrayLike = "floor",
+) -> np.ndarray:
+    """Tensions T with A·T = wrench and t_min <= T <= t_max, closest to t_ref.
+
+    Parameters
+    ----------
+    structure_matrix
+        A, shape (6, n).
+    wrench
+        Required cable wrench, shape (6,), [N; N·m].
+    t_min_n, t_max_n
+        Tension bounds, N.
+    t_ref
+        ``"floor"`` (default), ``"mid"``, a number or an (n,) array, N.
+
+    Returns
+    -------
+    numpy.ndarray
+        T, shape (n,), N.
+
+    Raises
+    ------
+    InputError
+        If no tensions within the bounds produce the wrench, or the solution misses the
+        wrench by more than a relative 1e-7 (ill-conditioned A).
+    """
+    a = np.asarray(structure_matrix, dtype=float)
+    w = np.asarray(wrench, dtype=float)
+    if a.ndim != 2 or a.shape[0] != 6 or w.shape != (6,):
+        raise InputError(f"need A of shape (6, n) and a 6-wrench, got {a.shape} and {w.shape}")
+    _check_bounds(t_min_n, t_max_n)
+    reference = _reference_tensions(t_ref, t_min_n, t_max_n, a.shape[1])
+    try:
+        tensions = _solve_qp(a, w, t_min_n, t_max_n, reference)
+    except _Infeasible:
+        raise InputError(
+            f"no tensions in [{t_min_n:g}, {t_max_n:g}] N produce the wrench {np.round(w, 3).tolist()}"
+        ) from None
+    residual = _residual(a, tensions, w)
+    if residual > _RESIDUAL_RTOL * (1.0 + np.max(np.abs(w))):
+        raise InputError(
+            f"tension solution misses the wrench by {residual:.3g} (ill-conditioned pose)"
+        )
+    return tensions
+
+
+def _pose_text(position_m: np.ndarray, rpy_rad: np.ndarray) -> str:
+    """'pose (x, y, z) m' plus the orientation in degrees when it is not zero."""
+    text = f"pose ({position_m[0]:.4g}, {position_m[1]:.4g}, {position_m[2]:.4g}) m"
+    if np.any(rpy_rad != 0.0):
+        roll, pitch, yaw = np.rad2deg(rpy_rad)
+        text += f", rpy ({roll:.3g}, {pitch:.3g}, {yaw:.3g}) deg"
+    return text
+
+
+def solve_tensions(
+    position_m: ArrayLike,
+    rpy_rad: ArrayLike = (0.0, 0.0, 0.0),
+    geometry: CablarGeometry | None = None,
+    *,
+    linear_acceleration_m_s2: ArrayLike | None = None,
+    angular_velocity_rad_s: ArrayLike | None = None,
+    angular_acceleration_rad_s2: ArrayLike | None = None,
+    t_min_n: float = DEFAULT_T_MIN_N,
+    t_max_n: float = DEFAULT_T_MAX_N,
+    t_ref: str | float | ArrayLike = "floor",
+) -> TensionSolution:
+    """Tension distribution for a platform pose (and optional motion).
+
+    Parameters
+    ----------
+    position_m
+        Platform reference point in the **world** frame, m (world x = 0.4 + Table 4 x).
+    rpy_rad
+        Orientation, rad.
+    geometry
+        Default :class:`CablarGeometry`.
+    linear_acceleration_m_s2, angular_velocity_rad_s, angular_acceleration_rad_s2
+        Optional motion for the inertial terms (world frame); ``None`` = static.
+    t_min_n, t_max_n
+        Tension bounds, N (default [6, 500]).
+    t_ref
+        Reference tensions, see :func:`distribute_tensions` (default ``"floor"``).
+
+    Returns
+    -------
+    TensionSolution
+
+    Raises
+    ------
+    InputError
+        "pose (x, y, z) m is unreachable: no tensions in [6, 500] N balance the platform"
+        when the QP is infeasible; also for a malformed pose or an ill-conditioned solution.
+    """
+    geometry = CablarGeometry() if geometry is None else geometry
+    state = inverse_kinematics(position_m, rpy_rad, geometry)
+    wrench = required_wrench(
+        state.rpy_rad,
+        geometry,
+        linear_acceleration_m_s2,
+        angular_velocity_rad_s,
+        angular_acceleration_rad_s2,
+    )
+    _check_bounds(t_min_n, t_max_n)
+    a = state.structure_matrix
+    reference = _reference_tensions(t_ref, t_min_n, t_max_n, geometry.n_cables)
+    pose = _pose_text(state.position_m, state.rpy_rad)
+    try:
+        tensions = _solve_qp(a, wrench, t_min_n, t_max_n, reference)
+    except _Infeasible:
+        raise InputError(
+            f"{pose} is unreachable: no tensions in [{t_min_n:g}, {t_max_n:g}] N "
+            "balance the platform"
+        ) from None
+    residual = _residual(a, tensions, wrench)
+    if residual > _RESIDUAL_RTOL * (1.0 + np.max(np.abs(wrench))):
+        raise InputError(
+            f"{pose}: tension solution misses equilibrium by {residual:.3g} N "
+            "(ill-conditioned structure matrix)"
+        )
+    return TensionSolution(
+        tensions_n=tensions, required_wrench=wrench, residual=residual, cable_state=state
+    )

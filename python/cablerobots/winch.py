@@ -1,0 +1,259 @@
+"""Feed-forward winch commands that compensate the elastic stretch of the cables.
+
+The cable model of Othman et al. 2018 (Section 3) is a chain of nElm elementary elements,
+each with an axial spring, plus one more parallel spring: nElm + 1 springs in series.
+
+Stiffness rules
+---------------
+* ``"paper"`` (eq. 7 and 8): k_total = E·A/l and every one of the nElm + 1 springs gets
+  k_element = k_total/(nElm + 1). In series they give
+
+      k_eff = k_element/(nElm + 1) = E·A / ((nElm + 1)²·l),
+
+  i.e. the modelled cable is (nElm + 1)² times softer than E·A/l (36 times for nElm = 5).
+* ``"series"``: every spring gets (nElm + 1)·k_total, so the chain is exactly E·A/l.
+
+So k_eff(l) = factor·E·A/l with factor = 1/(nElm + 1)² ("paper") or 1 ("series"), where l is
+the commanded (unstretched) length.
+
+Compensation
+------------
+Under tension T a cable of unstretched length l reaches L = l + T/k_eff(l)
+= l·(1 + T/(factor·E·A)). To have the geometric length L of the inverse kinematics, the winch
+must therefore command
+
+    l = L / (1 + T/(factor·E·A)).
+
+Neglected (the cable is treated as a straight elastic line):
+
+* Sag. A sagging cable needs more length than its chord: about w²·s³·cos²θ/(24·T²) for span
+  s, inclination θ and weight per length w = ρ·A·g ≈ 0.19 N/m (Table 3). At the 6 N floor a
+  horizontal 5 m span needs ~5 mm more (10 cm mid-span sag); at 70 N under 0.05 mm. So the
+  slack-side cables of CABLAR are commanded a few mm short; the taut ones are not affected.
+* Pulley geometry (the cable leaves from the fixed point bB_i, no wrap-around).
+* Cable mass and damping in the force balance of the platform.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from cablerobots.errors import InputError
+from cablerobots.geometry import (
+    CablarGeometry,
+    angular_acceleration_from_rpy_rates,
+    angular_velocity_from_rpy_rates,
+)
+from cablerobots.tension import DEFAULT_T_MAX_N, DEFAULT_T_MIN_N, solve_tensions
+from cablerobots.trajectory import Trajectory
+
+StiffnessRule = Literal["paper", "series"]
+STIFFNESS_RULES: tuple[str, ...] = ("paper", "series")
+
+
+def stiffness_factor(nelm: int, rule: StiffnessRule) -> float:
+    """factor in k_eff = factor·E·A/l: 1/(nelm + 1)² for ``"paper"``, 1 for ``"series"``.
+
+    Parameters
+    ----------
+    nelm
+        Number of elementary cable elements (the paper's nElm), >= 1.
+    rule
+        ``"paper"`` or ``"series"``.
+    """
+    if rule not in STIFFNESS_RULES:
+        raise InputError(f"unknown stiffness rule {rule!r}: use 'paper' or 'series'")
+    if isinstance(nelm, bool) or int(nelm) != nelm or nelm < 1:
+        raise InputError(f"number of cable elements must be an integer >= 1, got {nelm}")
+    return 1.0 / (int(nelm) + 1) ** 2 if rule == "paper" else 1.0
+
+
+def _axial_rigidity(
+    youngs_modulus_pa: float, area_m2: float, nelm: int, rule: StiffnessRule
+) -> float:
+    """factor·E·A, N."""
+    if not (np.isfinite(youngs_modulus_pa) and youngs_modulus_pa > 0.0):
+        raise InputError(f"Young's modulus must be > 0 Pa, got {youngs_modulus_pa}")
+    if not (np.isfinite(area_m2) and area_m2 > 0.0):
+        raise InputError(f"cable cross-section must be > 0 m2, got {area_m2}")
+    return stiffness_factor(nelm, rule) * youngs_modulus_pa * area_m2
+
+
+def _lengths_and_tensions(
+    lengths_m: ArrayLike, tensions_n: ArrayLike
+) -> tuple[np.ndarray, np.ndarray]:
+    lengths = np.asarray(lengths_m, dtype=float)
+    tensions = np.asarray(tensions_n, dtype=float)
+    if not (np.all(np.isfinite(lengths)) and np.all(lengths > 0.0)):
+        raise InputError("cable lengths must be finite and > 0 m")
+    if not (np.all(np.isfinite(tensions)) and np.all(tensions >= 0.0)):
+        raise InputError("cable tensions must be finite and >= 0 N (a cable cannot push)")
+    return np.broadcast_arrays(lengths, tensions)
+
+
+def effective_stiffness(
+    commanded_length_m: ArrayLike,
+    youngs_modulus_pa: float,
+    area_m2: float,
+    nelm: int,
+    rule: StiffnessRule = "paper",
+) -> np.ndarray:
+    """Static axial stiffness k_eff(l) = factor·E·A/l of the modelled cable, N/m."""
+    lengths = np.asarray(commanded_length_m, dtype=float)
+    if not (np.all(np.isfinite(lengths)) and np.all(lengths > 0.0)):
+        raise InputError("cable lengths must be finite and > 0 m")
+    return _axial_rigidity(youngs_modulus_pa, area_m2, nelm, rule) / lengths
+
+
+def commanded_lengths(
+    geometric_length_m: ArrayLike,
+    tension_n: ArrayLike,
+    youngs_modulus_pa: float,
+    area_m2: float,
+    nelm: int,
+    rule: StiffnessRule = "paper",
+) -> np.ndarray:
+    """Unstretched lengths l that stretch to L under T: l = L/(1 + T/(factor·E·A)).
+
+    Parameters
+    ----------
+    geometric_length_m
+        L from the inverse kinematics, m (any shape).
+    tension_n
+        T, N, >= 0 (broadcast against L).
+    youngs_modulus_pa, area_m2
+        E (Pa) and A (m2) of the cable (Table 3: 109-132 GPa, 19.635e-6 m2).
+    nelm
+        Number of cable elements, >= 1.
+    rule
+        ``"paper"`` (factor 1/(nelm+1)²) or ``"series"`` (factor 1).
+
+    Returns
+    -------
+    numpy.ndarray
+        l, m, the broadcast shape of L and T.
+    """
+    lengths, tensions = _lengths_and_tensions(geometric_length_m, tension_n)
+    rigidity = _axial_rigidity(youngs_modulus_pa, area_m2, nelm, rule)
+    return lengths / (1.0 + tensions / rigidity)
+
+
+def stretched_lengths(
+    commanded_length_m: ArrayLike,
+    tension_n: ArrayLike,
+    youngs_modulus_pa: float,
+    area_m2: float,
+    nelm: int,
+    rule: StiffnessRule = "paper",
+) -> np.ndarray:
+    """Length L = l + T/k_eff(l) reached by a cable of unstretched length l under T, m.
+
+    The inverse of :func:`commanded_lengths`.
+    """
+    lengths, tensions = _lengths_and_tensions(commanded_length_m, tension_n)
+    stiffness = effective_stiffness(lengths, youngs_modulus_pa, area_m2, nelm, rule)
+    return lengths + tensions / stiffness
+
+
+@dataclass(frozen=True)
+class WinchCommands:
+    """Feed-forward commands along a trajectory (m sample times, n cables).
+
+    Attributes
+    ----------
+    time_s
+        Sample times, shape (m,), s.
+    geometric_lengths_m
+        L from the inverse kinematics, shape (m, n), m.
+    tensions_n
+        Tension distribution, shape (m, n), N.
+    commanded_lengths_m
+        Unstretched lengths to command, shape (m, n), m.
+    """
+
+    time_s: np.ndarray
+    geometric_lengths_m: np.ndarray
+    tensions_n: np.ndarray
+    commanded_lengths_m: np.ndarray
+
+    @property
+    def stretch_m(self) -> np.ndarray:
+        """L - l, the elastic stretch being compensated, shape (m, n), m."""
+        return self.geometric_lengths_m - self.commanded_lengths_m
+
+
+def feedforward_commands(
+    trajectory: Trajectory,
+    time_s: ArrayLike,
+    youngs_modulus_pa: float,
+    area_m2: float,
+    nelm: int,
+    rule: StiffnessRule = "paper",
+    geometry: CablarGeometry | None = None,
+    *,
+    include_inertia: bool = True,
+    t_min_n: float = DEFAULT_T_MIN_N,
+    t_max_n: float = DEFAULT_T_MAX_N,
+    t_ref: str | float | ArrayLike = "floor",
+) -> WinchCommands:
+    """Inverse kinematics + tension distribution + stretch compensation along a trajectory.
+
+    Parameters
+    ----------
+    trajectory
+        Platform trajectory in **world** coordinates (e.g. ``Trajectory.from_table4()``).
+    time_s
+        1-D sample times, s.
+    youngs_modulus_pa, area_m2, nelm, rule
+        Cable model, see :func:`commanded_lengths`.
+    geometry
+        Default :class:`CablarGeometry`.
+    include_inertia
+        Add m·a and I·α + ω x I·ω to the required wrench (else quasi-static).
+    t_min_n, t_max_n, t_ref
+        Tension distribution settings, see :func:`cablerobots.tension.solve_tensions`.
+
+    Raises
+    ------
+    InputError
+        If a sampled pose is unreachable (the message names the pose) or a parameter is bad.
+    """
+    geometry = CablarGeometry() if geometry is None else geometry
+    times = np.asarray(time_s, dtype=float)
+    if times.ndim != 1 or times.size == 0:
+        raise InputError(f"sample times must be a non-empty 1-D array, got shape {times.shape}")
+    # Validate the cable parameters before the (slower) tension loop.
+    _axial_rigidity(youngs_modulus_pa, area_m2, nelm, rule)
+    samples = trajectory.sample(times)
+    omega = angular_velocity_from_rpy_rates(samples.rpy_rad, samples.rpy_rate_rad_s)
+    alpha = angular_acceleration_from_rpy_rates(
+        samples.rpy_rad, samples.rpy_rate_rad_s, samples.rpy_acc_rad_s2
+    )
+    lengths = np.empty((times.size, geometry.n_cables))
+    tensions = np.empty_like(lengths)
+    for k in range(times.size):
+        solution = solve_tensions(
+            samples.position_m[k],
+            samples.rpy_rad[k],
+            geometry,
+            linear_acceleration_m_s2=samples.acceleration_m_s2[k] if include_inertia else None,
+            angular_velocity_rad_s=omega[k] if include_inertia else None,
+            angular_acceleration_rad_s2=alpha[k] if include_inertia else None,
+            t_min_n=t_min_n,
+            t_max_n=t_max_n,
+            t_ref=t_ref,
+        )
+        lengths[k] = solution.cable_state.lengths_m
+        tensions[k] = solution.tensions_n
+    return WinchCommands(
+        time_s=times,
+        geometric_lengths_m=lengths,
+        tensions_n=tensions,
+        commanded_lengths_m=commanded_lengths(
+            lengths, tensions, youngs_modulus_pa, area_m2, nelm, rule
+        ),
+    )
