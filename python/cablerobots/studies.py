@@ -1,0 +1,12 @@
+"""Registry of the study commands (sag, cablar, regress, bench, demo) of the CLI."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def add_commands(sub: argparse._SubParsersAction) -> None:
+    """Add every available study's sub-command to the parser."""
+    from . import demo
+
+    demo.add_command(sub)
