@@ -620,6 +620,12 @@ static int rb_jac_cb(void *ctx, double t, const double *x, double *J, double *df
     const casadi_int *colind = sp + 2, *row = sp + 2 + ncol + 1;
     casadi_int j, k;
     if (call(m, cr_jac, 5, in, 2, out)) return 1;
+    /* CasADi writes a dense pattern in compact form {nrow, ncol, 1} (no colind/row):
+     * the nonzeros are then the whole matrix, column-major like J. */
+    if (sp[2] == 1) {
+        memcpy(J, m->jac_nz, sizeof(double) * NX * NX);
+        return 0;
+    }
     memset(J, 0, sizeof(double) * NX * NX);
     for (j = 0; j < ncol; j++)
         for (k = colind[j]; k < colind[j + 1]; k++) J[row[k] + j * NX] = m->jac_nz[k];
