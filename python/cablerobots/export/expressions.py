@@ -291,17 +291,18 @@ class Evaluator:
         op = body["op"]
         lhs = self.eval(body["lhs"], scope)
         rhs = self.eval(body["rhs"], scope)
-        if op in ("Add", "Sub", "ElemAdd", "ElemSub"):
+        # rumoca 0.9.13 names the element-wise operators AddElem, SubElem, MulElem, ...
+        if op in ("Add", "Sub", "AddElem", "SubElem"):
             if op in ("Add", "Sub") and lhs.shape != rhs.shape and lhs.ndim and rhs.ndim:
                 raise ExportError(f"shape mismatch {lhs.shape} vs {rhs.shape} ({self.where(node)})")
-            return _elementwise((lambda a, b: a + b) if op.endswith("Add") else (lambda a, b: a - b), lhs, rhs)
+            return _elementwise((lambda a, b: a + b) if op.startswith("Add") else (lambda a, b: a - b), lhs, rhs)
         if op == "Mul":
             return _modelica_mul(lhs, rhs)
-        if op in ("ElemMul",):
+        if op == "MulElem":
             return _elementwise(lambda a, b: a * b, lhs, rhs)
-        if op in ("Div", "ElemDiv"):
+        if op in ("Div", "DivElem"):
             return _elementwise(_div, lhs, rhs)
-        if op in ("Exp", "ElemExp"):
+        if op in ("Exp", "ExpElem"):
             if op == "Exp" and lhs.ndim == 2:
                 return _matrix_power(lhs, self.integer(body["rhs"], scope))
             return _elementwise(_pow, lhs, rhs)
