@@ -528,18 +528,20 @@ class Evaluator:
                 raise self.unsupported(f"algorithm statement {kind}", statement)
 
     def _run_call_statement(self, body, scope, statement):
+        # An algorithm call statement names its function and its targets by component
+        # references ({"parts": [{"ident", "subs"}]}), not like a call expression.
         outputs = body.get("outputs") or []
-        node = {"FunctionCall": {k: v for k, v in body.items() if k != "outputs"}}
+        name = body.get("name")
+        if name is None:
+            name = ".".join(part["ident"] for part in body["comp"]["parts"])
+        node = {"FunctionCall": {"name": name, "args": body.get("args") or [],
+                                 "span": body.get("span")}}
         value = self.eval_multi(node, scope)
         values = value.items if isinstance(value, TupleValue) else [value]
         for target, val in zip(outputs, values):
-            if target is None or target == "Empty":
-                continue
-            comp = target.get("VarRef", {}).get("name") if isinstance(target, dict) else None
-            if comp is None:
-                raise self.unsupported("a function call statement with complex outputs", statement)
-            self._assign_name(comp["name"] if isinstance(comp, dict) else comp,
-                              target["VarRef"].get("subscripts") or [], val, scope, statement)
+            if not isinstance(target, dict) or not target.get("parts"):
+                continue  # a skipped output: (, b) := f(x)
+            self._assign(target, val, scope, statement)
 
     def _assign(self, comp: dict, value: Array, scope: Scope, node) -> None:
         parts = comp["parts"]
