@@ -13,6 +13,7 @@ and the symbolic functions the C code is generated from:
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -559,11 +560,33 @@ def _broadcast(value: Array, dims: list[int], name: str, where: str) -> Array:
     value = arr(value)
     if list(value.shape) == list(dims):
         return value
+    value = _component_element(value, dims, name)
+    if list(value.shape) == list(dims):
+        return value
     if value.ndim == 0 and dims:
         out = np.empty(dims, dtype=object)
         out[...] = value[()]
         return out
     raise ExportError(f"{name}: value of shape {value.shape} for a variable of shape {tuple(dims)} ({where})")
+
+
+def _component_element(value: Array, dims: list[int], name: str) -> Array:
+    """The element of an array modifier that belongs to this scalar of a component array.
+
+    rumoca hands ``Capacitor c[3](v(start = {1, 2, 3}))`` to every ``c[k].v`` whole; the
+    leading axes of the value are the component array's, indexed by the last subscripts
+    of the enclosing components in ``name`` (``c[2].v`` -> element 2)."""
+    extra = value.ndim - len(dims)
+    if extra <= 0 or list(value.shape[extra:]) != list(dims):
+        return value
+    path = name.rsplit(".", 1)[0] if "." in name else ""
+    subscripts = [int(i) for group in re.findall(r"\[([\d,]+)\]", path) for i in group.split(",")]
+    if len(subscripts) < extra:
+        return value
+    index = tuple(i - 1 for i in subscripts[-extra:])
+    if any(not 0 <= i < n for i, n in zip(index, value.shape)):
+        return value
+    return arr(value[index])
 
 
 def _residuals(lhs: Any, rhs: Any, origin: str, where: str) -> list:
