@@ -164,37 +164,36 @@ def _first_line(err: BaseException) -> str:
 
 
 def _index_sources(flat: dict, sources: SourceMap, isolated: Path, library: Path) -> None:
-    """Learn source hash -> file from the tokens of the flat model, which carry file names."""
+    """Learn which file each rumoca source hash stands for.
 
-    def original(file_name: str) -> Path | None:
-        name = Path(file_name)
-        for root in (isolated / library.name, isolated):
-            try:
-                rel = (name if name.is_absolute() else Path.cwd() / name).resolve().relative_to(root.resolve())
-            except ValueError:
-                continue
-            candidate = (library / rel) if library.is_dir() else library
-            if candidate in sources.files:
-                return candidate
-        # Fall back on the base name when it is unique.
-        matches = [p for p in sources.files if p.name == name.name]
-        return matches[0] if len(matches) == 1 else None
-
-    stack: list[tuple[Any, int | None]] = [(flat, None)]
+    rumoca names sources by a hash only. Every variable reference in the flat equations has a
+    span and a name, so the file a hash stands for is the one whose text at those spans shows
+    the names: a vote over up to 40 references per hash."""
+    samples: dict[int, list[tuple[int, int, str]]] = {}
+    stack: list[Any] = [flat.get("equations", []), flat.get("initial_equations", []),
+                        flat.get("assert_equations", [])]
     while stack:
-        node, src = stack.pop()
+        node = stack.pop()
         if isinstance(node, dict):
-            span = node.get("source_span") or node.get("span")
-            if isinstance(span, dict) and "source" in span:
-                src = span["source"]
-            loc = node.get("location")
-            if isinstance(loc, dict) and "file_name" in loc and src is not None and src not in sources.by_hash:
-                path = original(loc["file_name"])
-                if path is not None:
-                    sources.by_hash[src] = path
-            stack.extend((v, src) for v in node.values() if isinstance(v, (dict, list)))
+            ref = node.get("VarRef")
+            if isinstance(ref, dict):
+                span = ref.get("span")
+                name = ref.get("name", {})
+                name = name.get("name") if isinstance(name, dict) else name
+                if isinstance(span, dict) and isinstance(name, str) and "source" in span:
+                    ident = name.split(".")[-1].split("[")[0]
+                    bucket = samples.setdefault(span["source"], [])
+                    if len(bucket) < 40 and ident:
+                        bucket.append((span["start"], span["end"], ident))
+            stack.extend(v for v in node.values() if isinstance(v, (dict, list)))
         elif isinstance(node, list):
-            stack.extend((v, src) for v in node if isinstance(v, (dict, list)))
+            stack.extend(v for v in node if isinstance(v, (dict, list)))
+    for source, refs in samples.items():
+        scores = {path: sum(1 for a, b, ident in refs if ident in text[a:b])
+                  for path, text in sources.files.items()}
+        best = max(scores, key=scores.get, default=None)
+        if best is not None and scores[best] > 0:
+            sources.by_hash[source] = best
 
 
 def _class_text(texts: dict[Path, str], model: str) -> str:

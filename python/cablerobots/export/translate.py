@@ -98,7 +98,7 @@ class Translator:
         self.front = front
         self.dae = front.dae
         self.sources = front.sources
-        self.types = front.flat.get("variable_type_names", {})
+        self.types = _base_types(front.flat)
         self.variables: list[ScalarVariable] = []
         self.t = ca.SX.sym("time")
         # base name -> array of SX symbols / numbers, as the model equations see them
@@ -529,6 +529,19 @@ def translate(front: FrontEndResult) -> OdeModel:
 
 
 # -- helpers -------------------------------------------------------------------------------
+def _base_types(flat: dict) -> dict[str, str]:
+    """Real, Integer or Boolean for every flat variable (type aliases resolved)."""
+    names = flat.get("variable_type_names", {})
+    out = {}
+    for name, var in (flat.get("variables") or {}).items():
+        declared = names.get(name, "Real")
+        if declared in ("Real", "Integer", "Boolean", "String"):
+            out[name] = declared
+        else:
+            out[name] = "Integer" if var.get("is_discrete_type") else "Real"
+    return out
+
+
 def _vec(items: list) -> ca.SX:
     if not items:
         return ca.SX(0, 1)
