@@ -220,6 +220,41 @@ class Evaluator:
             raise ExportError(f"unknown variable {name!r} in an expression ({self.where(node)})")
         return self.subscript(value, body.get("subscripts") or [], scope, node)
 
+    def _eval_FieldAccess(self, body, scope, node):
+        # A component path with constant subscripts, e.g. cable.elm[iMid].frame_b.r
+        name = self._component_path(node, scope)
+        value = scope.get(name) if name else None
+        if value is None:
+            raise self.unsupported(f"access to field {body.get('field')} of {name or 'an expression'}", node)
+        return value
+
+    def _component_path(self, node: Any, scope: Scope) -> str | None:
+        """The flat name a VarRef/Index/FieldAccess chain of components stands for."""
+        (kind, body), = node.items()
+        if kind == "VarRef":
+            name = body["name"]["name"] if isinstance(body["name"], dict) else body["name"]
+            subs = body.get("subscripts") or []
+            return name + self._constant_subscripts(subs, scope, node) if subs else name
+        if kind == "Index":
+            base = self._component_path(body["base"], scope)
+            return base + self._constant_subscripts(body.get("subscripts") or [], scope, node) if base else None
+        if kind == "FieldAccess":
+            base = self._component_path(body["base"], scope)
+            return f"{base}.{body['field']}" if base else None
+        return None
+
+    def _constant_subscripts(self, subs: list, scope: Scope, node: Any) -> str:
+        indices = []
+        for sub in subs:
+            (kind, body), = sub.items() if isinstance(sub, dict) else (("Colon", None),)
+            if kind == "Index":
+                indices.append(int(body["value"]))
+            elif kind == "Expr":
+                indices.append(self.integer(body["expr"], scope))
+            else:
+                raise self.unsupported("a slice of an array of components", node)
+        return "[" + ",".join(str(i) for i in indices) + "]"
+
     def _eval_Index(self, body, scope, node):
         return self.subscript(self.eval(body["base"], scope), body.get("subscripts") or [], scope, node)
 
