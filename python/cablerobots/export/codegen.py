@@ -198,7 +198,7 @@ def _model_description(model: OdeModel, variables: list[ScalarVariable], identif
                    'canGetAndSetFMUstate="false" canNotUseMemoryManagementFunctions="false"/>')
     if fmi_type in ("cs", "me_cs"):
         out.append(f'  <CoSimulation modelIdentifier="{identifier}" providesDirectionalDerivative="true" '
-                   'canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" '
+                   'canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" '
                    'maxOutputDerivativeOrder="0" canGetAndSetFMUstate="false" '
                    'canNotUseMemoryManagementFunctions="false"/>')
     if units:

@@ -14,7 +14,7 @@
  * variables live in one double array R; a value reference is an index into R:
  *   [ x | der(x) | z | u | p | cp | constants ]
  * Co-Simulation integrates with the embedded Rosenbrock method of rosenbrock.c using the
- * analytic Jacobian.
+ * analytic Jacobian; inputs are held over a step, or follow first-order input derivatives.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -64,6 +64,11 @@ typedef struct {
     double jac_nz[DIM(JAC_NNZ)];
     double tolerance;
     int tolerance_defined;
+    /* first-order input derivatives (fmi2SetRealInputDerivatives): during a step the
+     * inputs follow u(t) = u_step[i] + du[i] (t - t_step) */
+    double du[DIM(NU)];
+    double u_step[DIM(NU)];
+    double t_step;
 } Model;
 
 static const double ZERO[1] = {0.0};
@@ -335,6 +340,7 @@ fmi2Status fmi2Reset(fmi2Component c) {
         rb_free(m->rb);
         m->rb = NULL;
     }
+    memset(m->du, 0, sizeof m->du);
     m->time = 0;
     m->state = ST_INSTANTIATED;
     invalidate(m);
@@ -413,6 +419,7 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
             return fmi2Error;
         }
         m->R[vr[i]] = value[i];
+        if (vr[i] >= OFF_U && vr[i] < OFF_U + NU) m->du[vr[i] - OFF_U] = 0.0;
     }
     invalidate(m);
     return fmi2OK;
@@ -605,8 +612,22 @@ fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal
 }
 
 /* ------------------------------------------------------------------ Co-Simulation --- */
+static int has_input_derivatives(const Model *m) {
+    int i;
+    for (i = 0; i < NU; i++)
+        if (m->du[i] != 0.0) return 1;
+    return 0;
+}
+
+/* The inputs at time t of the current step (linear in t where derivatives were set). */
+static void inputs_at(Model *m, double t) {
+    int i;
+    for (i = 0; i < NU; i++) m->R[OFF_U + i] = m->u_step[i] + m->du[i] * (t - m->t_step);
+}
+
 static int rb_rhs_cb(void *ctx, double t, const double *x, double *f) {
     Model *m = (Model *)ctx;
+    inputs_at(m, t);
     if (eval_rhs_at(m, t, x, f)) return 1;
     return nonfinite(f, NX);
 }
@@ -619,7 +640,17 @@ static int rb_jac_cb(void *ctx, double t, const double *x, double *J, double *df
     const casadi_int ncol = sp[1];
     const casadi_int *colind = sp + 2, *row = sp + 2 + ncol + 1;
     casadi_int j, k;
+    inputs_at(m, t);
     if (call(m, cr_jac, 5, in, 2, out)) return 1;
+    if (NU > 0 && has_input_derivatives(m)) {
+        /* moving inputs: d f/dt also has (d f/d u) du */
+        double dx[DIM(NX)], dxd[DIM(NX)], dz[DIM(NZ)];
+        const double *in_d[7] = {&t, x, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCP), dx, m->du};
+        double *out_d[2] = {dxd, dz};
+        memset(dx, 0, sizeof dx);
+        if (call(m, cr_dir, 7, in_d, 2, out_d)) return 1;
+        for (j = 0; j < NX; j++) dfdt[j] += dxd[j];
+    }
     /* CasADi writes a dense pattern in compact form {nrow, ncol, 1} (no colind/row):
      * the nonzeros are then the whole matrix, column-major like J. */
     if (sp[2] == 1) {
@@ -636,7 +667,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
                       fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
     Model *m = (Model *)c;
     double t, tend;
-    int code;
+    int code, i;
     (void)noSetFMUStatePriorToCurrentPoint;
     if (!m || m->state != ST_STEP) return fmi2Error;
     if (communicationStepSize <= 0) return fail(m, "%s", "communication step size must be positive");
@@ -644,10 +675,13 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
         logmsg(m, fmi2Warning, "logStatusWarning", "doStep at t = %g but the FMU is at t = %g", currentCommunicationPoint, m->time);
     t = currentCommunicationPoint;
     tend = currentCommunicationPoint + communicationStepSize;
+    for (i = 0; i < NU; i++) m->u_step[i] = m->R[OFF_U + i];
+    m->t_step = t;
     if (NX > 0) {
         code = rb_advance(m->rb, m, rb_rhs_cb, rb_jac_cb, &t, tend, m->R + OFF_X);
         if (code != RB_OK) {
             m->time = t;
+            inputs_at(m, t);
             invalidate(m);
             m->state = ST_ERROR;
             logmsg(m, fmi2Error, "logStatusError", "integration failed at t = %.9g: %s", t, rb_strerror(code));
@@ -655,6 +689,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
         }
     }
     m->time = tend;
+    inputs_at(m, tend); /* outputs at tend see the inputs extrapolated to tend */
     invalidate(m);
     if (eval_all(m)) return fail(m, "%s", "evaluating the model equations failed");
     return check_asserts(m, 0) == fmi2Error ? fmi2Error : fmi2OK;
@@ -664,10 +699,16 @@ fmi2Status fmi2CancelStep(fmi2Component c) { return fail((Model *)c, "%s", "fmi2
 
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                        const fmi2Integer order[], const fmi2Real value[]) {
-    (void)vr;
-    (void)order;
-    (void)value;
-    return nvr == 0 ? fmi2OK : fail((Model *)c, "%s", "input derivatives are not supported");
+    Model *m = (Model *)c;
+    size_t i;
+    if (!m) return fmi2Error;
+    for (i = 0; i < nvr; i++) {
+        if (vr[i] < OFF_U || vr[i] >= OFF_U + NU) return fail(m, "%s", "input derivatives can only be set for inputs");
+        if (order[i] != 1) return fail(m, "%s", "only first-order input derivatives are supported");
+        if (!isfinite(value[i])) return fail(m, "%s", "input derivative is not finite");
+        m->du[vr[i] - OFF_U] = value[i];
+    }
+    return fmi2OK;
 }
 
 fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
