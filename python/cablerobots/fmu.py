@@ -6,6 +6,7 @@ so a failure is reported as one line that names its cause.
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping, Sequence
@@ -67,6 +68,66 @@ def input_signal(time: np.ndarray, columns: Mapping[str, np.ndarray]) -> np.ndar
     return signal
 
 
+@contextmanager
+def _fmpy_input_fixes(mode: str, interpolate: bool):
+    """Work around two input bugs of fmpy 0.3.32 while one simulation runs:
+
+    - ME: its CVode right-hand side never applies the inputs, so CVode integrates with the
+      input of the last output point (errors of several percent for a ramp); the
+      subclass applies the continuous inputs at every evaluation time;
+    - CS: it allocates 9 input-derivative slots whatever the number of inputs, so
+      set_input_derivatives fails ("Can only assign sequence of same size") unless there
+      are exactly 9; the subclass sizes the buffer to the inputs. Its derivative is also
+      the slope behind the communication point (zero at the first sample), where a step
+      that starts there needs the slope ahead of it.
+    """
+    from fmpy import simulation, sundials
+
+    base_input = simulation.Input
+
+    class Input(base_input):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            self.continuous = [info._replace(derivatives=(type(info.values)._type_ * len(info.vrs))())
+                               for info in self.continuous]
+
+        @staticmethod
+        def interpolate(time, t, table, discrete=False, after_event=False):
+            values, slope = base_input.interpolate(time, t, table, discrete, after_event)
+            if discrete or t.size < 2:
+                return values, slope
+            ahead = int(np.searchsorted(t, time + 1e-9 * max(1.0, abs(time)), side="right"))
+            if 0 < ahead < t.size and t[ahead] > t[ahead - 1]:
+                slope = (table[:, ahead] - table[:, ahead - 1]) / (t[ahead] - t[ahead - 1])
+            else:
+                slope = np.zeros(table.shape[0])
+            return values, slope
+
+    base_solver = sundials.CVodeSolver
+
+    class CVodeSolver(base_solver):
+        def f(self, t, y, ydot, user_data):
+            self.set_time(t)
+            self.input.apply(t, discrete=False)
+            return super().f(t, y, ydot, user_data)
+
+    if interpolate:
+        simulation.Input = Input
+    if mode == "me":
+        sundials.CVodeSolver = CVodeSolver
+    try:
+        yield
+    finally:
+        simulation.Input, sundials.CVodeSolver = base_input, base_solver
+
+
+def _can_interpolate_inputs(fmu: Path) -> bool:
+    from fmpy import read_model_description
+
+    cs = read_model_description(str(fmu)).coSimulation
+    return bool(cs and cs.canInterpolateInputs)
+
+
 def simulate(
     fmu: str | Path,
     mode: str = "me",
@@ -94,19 +155,24 @@ def simulate(
         if not np.isfinite(float(value)):
             raise InputError(f"start value of {name} is not finite: {value}")
     log = _LogCollector()
+    # Co-Simulation: hand the FMU the slopes of the (piecewise linear) inputs where it can
+    # use them, so CS integrates the same input signal as ME instead of a step-wise hold.
+    interpolate = mode == "cs" and inputs is not None and _can_interpolate_inputs(fmu)
     try:
-        result = simulate_fmu(
-            str(fmu),
-            fmi_type=MODES[mode],
-            stop_time=stop_time,
-            start_values=dict(start_values or {}),
-            input=inputs,
-            output=list(outputs) if outputs is not None else None,
-            output_interval=output_interval,
-            relative_tolerance=relative_tolerance,
-            logger=log,
-            validate=False,
-        )
+        with _fmpy_input_fixes(mode, interpolate):
+            result = simulate_fmu(
+                str(fmu),
+                fmi_type=MODES[mode],
+                stop_time=stop_time,
+                start_values=dict(start_values or {}),
+                input=inputs,
+                output=list(outputs) if outputs is not None else None,
+                output_interval=output_interval,
+                relative_tolerance=relative_tolerance,
+                set_input_derivatives=interpolate,
+                logger=log,
+                validate=False,
+            )
     except Exception as err:  # fmpy raises plain Exceptions for FMI errors
         reason = log.messages[-1] if log.messages else (str(err).splitlines() or [type(err).__name__])[0]
         raise SimulationError(f"{fmu.name} ({mode}): {reason}") from None
