@@ -1,0 +1,92 @@
+within CableRobots.Cables;
+model ExtensibleCable "Step 3: extensible cable with variable length, mass and stiffness (the paper's Figure 4)"
+  import CableRobots.Types;
+  parameter Integer nElm(min = 1) = 5 "No. of cable elements" annotation(Dialog(group = "General"));
+  parameter Types.Length l0 = 1 "Initial cable length (unstretched)" annotation(Dialog(group = "General"));
+  parameter Types.LinearDensity mSpec = 0.012 "Specific mass of the cable" annotation(Dialog(group = "Physical properties"));
+  parameter Types.Length diam = 0.005 "Cable diameter" annotation(Dialog(group = "Physical properties"));
+  parameter Types.ModulusOfElasticity E = 125e9 "Young's modulus" annotation(Dialog(group = "Physical properties"));
+  parameter Types.Density rho = 980 "Density of the cable" annotation(Dialog(group = "Physical properties"));
+  parameter Types.TranslationalDampingConstant dAxial = 0.1 "Axial damping constant" annotation(Dialog(group = "Physical properties"));
+  parameter Types.RotationalSpringConstant cRot = 100 "Rotational spring constant" annotation(Dialog(group = "Physical properties"));
+  parameter Types.RotationalDampingConstant dRot = 0.1 "Rotational damping constant" annotation(Dialog(group = "Physical properties"));
+  parameter Types.Position rB_0[3] = {1, 0, 0} "Initial position of the platform" annotation(Dialog(group = "Coordinates"));
+  parameter Types.Position bB[3] = {0, 0, 0} "Pulley fixed coordinate" annotation(Dialog(group = "Coordinates"));
+  parameter Types.Position pP[3] = {0, 0, 0} "Cable-to-platform connection point (platform frame)" annotation(Dialog(group = "Coordinates"));
+  parameter Integer stiffnessRule = 1 "Element stiffness: 1 = paper eq. (8) k_total/(nElm+1), 2 = series-consistent (nElm+1)*k_total"
+    annotation(Dialog(group = "Model options"), choices(choice = 1 "paper, eq. (8)", choice = 2 "series-consistent"));
+  parameter Boolean useDensity = false "Cable mass from rho*A*l (eq. 9) instead of mSpec*l (eq. 11)" annotation(Dialog(group = "Model options"));
+  parameter Boolean clampA = false "Bending at the pulley end acts against the world (a clamp); else the cable leaves it freely" annotation(Dialog(group = "Model options"));
+  parameter Boolean variableDamping = false "Axial damping rises with length and falls with tension (the paper's future work)" annotation(Dialog(group = "Model options"));
+  parameter Types.Force T_ref = 10 "Tension scale of the variable damping" annotation(Dialog(group = "Model options", enable = variableDamping));
+  parameter Types.TranslationalDampingConstant dDrag = 0 "Linear drag on every mass (e.g. air)" annotation(Dialog(group = "Model options"));
+  parameter Types.Acceleration g[3] = {0, 0, -9.81} "Gravity (world frame)" annotation(Dialog(group = "Model options"));
+  final parameter Types.Area A = 3.141592653589793*diam^2/4 "Cross-section area";
+  CableRobots.Interfaces.Frame frame_a "Pulley end";
+  CableRobots.Interfaces.Frame frame_b "Platform end";
+  CableRobots.Interfaces.VelocityInput va "Velocity of frame_a";
+  CableRobots.Interfaces.VelocityInput vb "Velocity of frame_b";
+  CableRobots.Interfaces.RealInput deltaCable(unit = "m") "Change of the cable length (from the winch)";
+  CableRobots.Interfaces.RealOutput l(unit = "m") "Cable length l0 + deltaCable";
+  CableRobots.Interfaces.RealOutput k(unit = "N/m") "Total cable stiffness E*A/l, eq. (7)";
+  CableRobots.Interfaces.RealOutput m(unit = "kg") "Cable mass, eq. (9) or (11)";
+  CableRobots.Interfaces.RealOutput T(unit = "N") "Tension at the platform end";
+  Types.TranslationalSpringConstant kElm "Stiffness of each of the nElm+1 springs, eq. (8)";
+  Types.Mass mElm "Mass of each element, eq. (10)";
+  Types.TranslationalDampingConstant dElm "Axial damping of each spring";
+  IntermediateCable cable(
+    nElm = nElm,
+    lRest0 = l0/(nElm + 1),
+    rA0 = bB,
+    rB0 = rB_0 + pP,
+    cRot = cRot,
+    dRot = dRot,
+    clampA = clampA,
+    tensionDependentDamping = variableDamping,
+    T_ref = T_ref,
+    g = g,
+    dDrag = dDrag) "The chain";
+equation
+  assert(nElm >= 1, "ExtensibleCable: nElm must be at least 1");
+  assert(l0 > 0, "ExtensibleCable: the cable length l0 must be positive");
+  assert(diam > 0, "ExtensibleCable: the diameter diam must be positive");
+  assert(E > 0, "ExtensibleCable: Young's modulus E must be positive");
+  assert(mSpec >= 0 and rho >= 0, "ExtensibleCable: mSpec and rho must not be negative");
+  assert(stiffnessRule == 1 or stiffnessRule == 2, "ExtensibleCable: stiffnessRule must be 1 (paper) or 2 (series)");
+  assert(l > 0, "ExtensibleCable: the cable length l0 + deltaCable must stay positive");
+  l = l0 + deltaCable;
+  k = E*A/l;
+  kElm = if stiffnessRule == 2 then (nElm + 1)*k else k/(nElm + 1);
+  m = (if useDensity then rho*A else mSpec)*l;
+  mElm = m/nElm;
+  dElm = if variableDamping then dAxial*l/l0 else dAxial;
+  cable.deltaCable = deltaCable;
+  cable.mElm = mElm;
+  cable.cstiff = kElm;
+  cable.dAxial = dElm;
+  T = cable.T;
+  connect(frame_a, cable.frame_a);
+  connect(frame_b, cable.frame_b);
+  connect(va, cable.va);
+  connect(vb, cable.vb);
+  annotation(Icon(graphics = {Line(points = {{-100, 0}, {100, 0}}, thickness = 1.5),
+    Text(extent = {{-100, 60}, {100, 20}}, textString = "%name")}),
+    Documentation(info = "<html>
+<p>Step 3 of the paper: the cable with the parameter dialog of its Figure 4 (groups General, Physical
+properties, Coordinates). The winch acts through <code>deltaCable</code> = &Delta;l; with l = l0 + &Delta;l:</p>
+<pre>
+  k_total = E&middot;A / l                     (7)
+  k_elm   = k_total / (nElm + 1)             (8)   stiffnessRule = 1 (paper)
+  k_elm   = (nElm + 1) &middot; k_total           stiffnessRule = 2 (series-consistent)
+  m_total = rho&middot;A&middot;l  or  mSpec&middot;l            (9), (11)
+  m_elm   = m_total / nElm                   (10)
+</pre>
+<p>The cable is nElm+1 springs in series, so eq. (8) makes the whole cable (nElm+1)&sup2; times softer than
+E&middot;A/l (36&times; at nElm = 5): its static stretch under a tension F is F&middot;l&middot;(nElm+1)&sup2;/(E&middot;A).
+stiffnessRule = 2 gives the series-consistent element stiffness, whose chain has exactly E&middot;A/l.
+The default reproduces the paper. k&middot;l = E&middot;A and m/l stay constant as the length changes.</p>
+<p><code>variableDamping</code> (off by default) makes the axial damping rise with length, dAxial&middot;l/l0, and
+fall with tension, by T_ref/(T_ref + elastic force): the trend the paper's experiments report.</p>
+<p>The cable starts straight from bB (frame_a) to rB_0 + pP (frame_b; the platform starts unrotated).</p>
+</html>"));
+end ExtensibleCable;

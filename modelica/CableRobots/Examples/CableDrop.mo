@@ -1,0 +1,27 @@
+within CableRobots.Examples;
+model CableDrop "A load hanging on a vertical cable, released from the unstretched straight cable"
+  import CableRobots.Types;
+  parameter Types.Length L = 1 "Cable length";
+  parameter Types.Mass mLoad = 1 "Load";
+  parameter Integer nElm = 5 "No. of cable elements";
+  parameter Integer stiffnessRule = 1 "1 = paper eq. (8), 2 = series-consistent";
+  parameter Types.TranslationalDampingConstant dAxial = 10 "Axial damping constant (Table 3)";
+  CableRobots.Components.Fixed top(r = {0, 0, L}) "Suspension point";
+  CableRobots.Cables.ExtensibleCable cable(nElm = nElm, l0 = L, dAxial = dAxial, bB = {0, 0, L},
+    rB_0 = {0, 0, 0}, pP = {0, 0, 0}, stiffnessRule = stiffnessRule) "The cable";
+  CableRobots.Components.Load load(m = mLoad, r_start = {0, 0, 0}) "The load";
+  output Types.Position zLoad "Height of the load";
+  output Types.Force tension "Cable tension at the load";
+equation
+  cable.deltaCable = 0;
+  zLoad = load.frame.r[3];
+  tension = cable.T;
+  connect(top.frame, cable.frame_a);
+  connect(top.v, cable.va);
+  connect(cable.frame_b, load.frame);
+  connect(load.v, cable.vb);
+  annotation(experiment(StopTime = 2, Tolerance = 1e-7, Interval = 0.001),
+    Documentation(info = "<html><p>The load falls from the unstretched cable and oscillates axially
+about its static position, where the stretch is m&middot;g&middot;L&middot;(nElm+1)&sup2;/(E&middot;A) under the paper's
+eq. (8) and m&middot;g&middot;L/(E&middot;A) under the series-consistent rule (plus the cable's own weight).</p></html>"));
+end CableDrop;

@@ -1,0 +1,44 @@
+within CableRobots.Examples;
+model SagTest "Static sag of a horizontal cable under a dead weight (the paper's Table 6)"
+  import CableRobots.Types;
+  parameter Types.Length L = 1.9 "Cable length (span)";
+  parameter Types.Force T = 6 "Dead weight pulling the free end";
+  parameter Integer nElm = 5 "No. of cable elements";
+  parameter Types.RotationalSpringConstant cRot = 1.3 "Rotational spring constant";
+  parameter Types.RotationalDampingConstant dRot = 0.01 "Rotational damping constant";
+  parameter Types.LinearDensity mSpec = 0.012 "Specific mass of the cable";
+  parameter Types.ModulusOfElasticity E = 125e9 "Young's modulus";
+  parameter Types.Length diam = 0.005 "Cable diameter";
+  parameter Types.TranslationalDampingConstant dAxial = 10 "Axial damping constant (Table 3)";
+  parameter Integer stiffnessRule = 1 "1 = paper eq. (8), 2 = series-consistent";
+  parameter Types.TranslationalDampingConstant dDrag = 0.02 "Drag per mass; only speeds up settling, the static sag does not depend on it";
+  final parameter Integer iLeft = div(nElm + 1, 2) "Mass at (or just before) mid-span";
+  final parameter Integer iRight = nElm + 1 - iLeft "Mass at (or just after) mid-span";
+  CableRobots.Components.Fixed fixed(r = {0, 0, 0}) "The clamped end";
+  CableRobots.Cables.ExtensibleCable cable(nElm = nElm, l0 = L, mSpec = mSpec, diam = diam, E = E,
+    dAxial = dAxial, cRot = cRot, dRot = dRot, bB = {0, 0, 0}, rB_0 = {L, 0, 0}, pP = {0, 0, 0},
+    stiffnessRule = stiffnessRule, clampA = true, dDrag = dDrag) "The cable, straight at the start";
+  CableRobots.Components.HorizontalSlider slider(force = T, x_start = L) "The free end on a slider";
+  output Types.Length sag "Vertical displacement of the mid-span mass below the chord";
+  output Types.Force tension "Tension at the slider";
+  output Types.Position xEnd "Position of the free end";
+equation
+  cable.deltaCable = 0;
+  // Mid-span: the middle mass for odd nElm, the mean of the two middle masses for even nElm.
+  sag = fixed.r[3] + (slider.frame.r[3] - fixed.r[3])*((cable.cable.elm[iLeft].frame_b.r[1] + cable.cable.elm[iRight].frame_b.r[1])/2 - fixed.r[1])/(slider.frame.r[1] - fixed.r[1])
+    - (cable.cable.elm[iLeft].frame_b.r[3] + cable.cable.elm[iRight].frame_b.r[3])/2;
+  tension = cable.T;
+  xEnd = slider.x;
+  connect(fixed.frame, cable.frame_a);
+  connect(fixed.v, cable.va);
+  connect(cable.frame_b, slider.frame);
+  connect(slider.v, cable.vb);
+  annotation(experiment(StopTime = 10, Tolerance = 1e-7, Interval = 0.01),
+    Documentation(info = "<html>
+<p>The paper's static validation: a horizontal cable, clamped at frame_a (its first bending spring acts
+against the world), its other end on a frictionless horizontal slider pulled by a dead weight T. It starts
+straight and settles; <code>sag</code> is the vertical displacement of the mid-span mass below the chord
+(for even nElm the mean of the two masses next to mid-span). <code>dDrag</code> only damps the settling.</p>
+<p>Defaults: nElm = 5, cRot and the other values as documented in <code>cablerobots sag</code>, where
+they were identified from Table 6 by a global two-parameter least-squares fit.</p></html>"));
+end SagTest;

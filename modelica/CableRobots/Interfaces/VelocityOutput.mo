@@ -1,0 +1,6 @@
+within CableRobots.Interfaces;
+connector VelocityOutput "Velocity of a point, as an output"
+  output CableRobots.Types.Velocity v[3] "Velocity in the world frame";
+  annotation(Icon(graphics = {Polygon(points = {{-100, 100}, {100, 0}, {-100, -100}, {-100, 100}},
+    lineColor = {0, 127, 0}, fillColor = {255, 255, 255}, fillPattern = FillPattern.Solid)}));
+end VelocityOutput;

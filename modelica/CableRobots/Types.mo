@@ -1,0 +1,25 @@
+within CableRobots;
+package Types "Physical quantities with units (the library needs no other library)"
+  type Length = Real(final quantity = "Length", final unit = "m");
+  type Position = Real(final quantity = "Length", final unit = "m");
+  type Velocity = Real(final quantity = "Velocity", final unit = "m/s");
+  type Acceleration = Real(final quantity = "Acceleration", final unit = "m/s2");
+  type Force = Real(final quantity = "Force", final unit = "N");
+  type Torque = Real(final quantity = "Torque", final unit = "N.m");
+  type Mass = Real(final quantity = "Mass", final unit = "kg", min = 0);
+  type Inertia = Real(final quantity = "MomentOfInertia", final unit = "kg.m2");
+  type Angle = Real(final quantity = "Angle", final unit = "rad");
+  type AngleDeg = Real(final quantity = "Angle", final unit = "deg");
+  type AngularVelocity = Real(final quantity = "AngularVelocity", final unit = "rad/s");
+  type Time = Real(final quantity = "Time", final unit = "s");
+  type Area = Real(final quantity = "Area", final unit = "m2");
+  type Density = Real(final quantity = "Density", final unit = "kg/m3", min = 0);
+  type LinearDensity = Real(final quantity = "LinearDensity", final unit = "kg/m", min = 0);
+  type ModulusOfElasticity = Real(final quantity = "Stress", final unit = "Pa");
+  type TranslationalSpringConstant = Real(final quantity = "TranslationalSpringConstant", final unit = "N/m");
+  type TranslationalDampingConstant = Real(final quantity = "TranslationalDampingConstant", final unit = "N.s/m");
+  type RotationalSpringConstant = Real(final quantity = "RotationalSpringConstant", final unit = "N.m/rad");
+  type RotationalDampingConstant = Real(final quantity = "RotationalDampingConstant", final unit = "N.m.s/rad");
+  type AxialStiffness = Real(final quantity = "Force", final unit = "N") "E*A, stiffness times length";
+  annotation(Documentation(info = "<html><p>SI types used throughout the library.</p></html>"));
+end Types;
