@@ -13,11 +13,12 @@ import time
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
+import re
+from typing import Any, Callable, Mapping
 
 from ..errors import BackendUnavailableError, InputError
 from . import openmodelica
-from .frontend import library_sources
+from .frontend import library_sources, modelica_value
 
 BACKENDS = ("auto", "builtin", "openmodelica")
 FMI_TYPES = ("me", "cs", "me_cs")
@@ -36,9 +37,19 @@ class ExportReport:
     c_bytes: int | None = None
 
 
-def fmu_name(model: str) -> str:
-    """OpenModelica's file name for a model's FMU: dots become underscores."""
-    return model.replace(".", "_") + ".fmu"
+def model_identifier(model: str, modifiers: Mapping[str, Any] | None = None) -> str:
+    """OpenModelica's identifier for a model (dots become underscores), with the export
+    modifiers appended (``CableRobots_Examples_SagTest__nElm_7``)."""
+    identifier = model.replace(".", "_")
+    for name, value in (modifiers or {}).items():
+        text = re.sub(r"[^0-9A-Za-z]+", "_", modelica_value(value)).strip("_")
+        identifier += f"__{name.replace('.', '_')}_{text}"
+    return identifier
+
+
+def fmu_name(model: str, modifiers: Mapping[str, Any] | None = None) -> str:
+    """The FMU file name of a model: its identifier plus ``.fmu``."""
+    return model_identifier(model, modifiers) + ".fmu"
 
 
 def resolve_backend(backend: str) -> str:
@@ -49,10 +60,12 @@ def resolve_backend(backend: str) -> str:
     return backend
 
 
-def source_digest(library: Path, model: str, fmi_type: str, backend: str) -> str:
+def source_digest(library: Path, model: str, fmi_type: str, backend: str,
+                  modifiers: Mapping[str, Any] | None = None) -> str:
     """Hash of everything an FMU is built from: the Modelica sources, the exporter itself,
     and the export options. An FMU whose GUID does not carry it is stale."""
-    h = hashlib.sha256(f"{model}|{fmi_type}|{backend}".encode())
+    options = ",".join(f"{k}={modelica_value(v)}" for k, v in (modifiers or {}).items())
+    h = hashlib.sha256(f"{model}|{fmi_type}|{backend}|{options}".encode())
     for path in library_sources(library):
         h.update(path.name.encode())
         h.update(path.read_bytes())
@@ -79,15 +92,19 @@ def export_fmu(
     backend: str = "auto",
     fmi_type: str = "me_cs",
     *,
+    modifiers: Mapping[str, Any] | None = None,
     force: bool = True,
     progress: Callable[[str], None] | None = None,
 ) -> Path:
     """Export ``model`` of ``library`` to ``out_dir/<model with . as _>.fmu``; returns its path.
 
-    ``library`` is a ``.mo`` file or a package directory with ``package.mo``. With
-    ``force=False`` an existing FMU built from the same sources is kept.
+    ``library`` is a ``.mo`` file or a package directory with ``package.mo``. ``modifiers``
+    (e.g. ``{"nElm": 7}``) set parameters at export, structural ones included; they are
+    appended to the file name. With ``force=False`` an existing FMU built from the same
+    sources and options is kept.
     """
-    return export_fmu_report(library, model, out_dir, backend, fmi_type, force=force, progress=progress).fmu
+    return export_fmu_report(library, model, out_dir, backend, fmi_type, modifiers=modifiers,
+                             force=force, progress=progress).fmu
 
 
 def export_fmu_report(
@@ -97,6 +114,7 @@ def export_fmu_report(
     backend: str = "auto",
     fmi_type: str = "me_cs",
     *,
+    modifiers: Mapping[str, Any] | None = None,
     force: bool = True,
     progress: Callable[[str], None] | None = None,
 ) -> ExportReport:
@@ -106,26 +124,29 @@ def export_fmu_report(
     if fmi_type not in FMI_TYPES:
         raise InputError(f"unknown FMI type {fmi_type!r} (choose from {', '.join(FMI_TYPES)})")
     chosen = resolve_backend(backend)
-    target = out_dir / fmu_name(model)
+    modifiers = dict(modifiers or {})
+    target = out_dir / fmu_name(model, modifiers)
     if chosen == "openmodelica":
         if not openmodelica.available():
             raise BackendUnavailableError(
                 "backend openmodelica needs omc on PATH; it is not installed here (use --backend builtin)")
         start = time.perf_counter()
-        openmodelica.export(library, model, target, fmi_type)
+        openmodelica.export(library, model, target, fmi_type, modifiers)
         return ExportReport(target, chosen, True, {"omc": time.perf_counter() - start})
     from . import builtin
 
-    digest = source_digest(library, model, fmi_type, chosen)
-    if not force and target.is_file() and (_guid_of(target) or "") == builtin.guid_for(model, digest):
+    digest = source_digest(library, model, fmi_type, chosen, modifiers)
+    identifier = model_identifier(model, modifiers)
+    if not force and target.is_file() and (_guid_of(target) or "") == builtin.guid_for(identifier, digest):
         return ExportReport(target, chosen, False)
-    return builtin.export(library, model, target, fmi_type, digest, progress=progress)
+    return builtin.export(library, model, target, fmi_type, digest, identifier, modifiers, progress=progress)
 
 
 def ensure_fmu(library: str | Path, model: str, out_dir: str | Path, backend: str = "auto",
+               modifiers: Mapping[str, Any] | None = None,
                progress: Callable[[str], None] | None = None) -> Path:
     """The FMU of ``model``, rebuilt only when it is missing or stale."""
-    return export_fmu(library, model, out_dir, backend, force=False, progress=progress)
+    return export_fmu(library, model, out_dir, backend, modifiers=modifiers, force=False, progress=progress)
 
 
-__all__ = ["export_fmu", "export_fmu_report", "ensure_fmu", "fmu_name", "ExportReport", "BACKENDS"]
+__all__ = ["export_fmu", "export_fmu_report", "ensure_fmu", "fmu_name", "model_identifier", "ExportReport", "BACKENDS"]

@@ -16,17 +16,15 @@ from .frontend import flatten
 from .translate import STATE, translate
 
 
-def guid_for(model: str, digest: str) -> str:
-    identifier = model.replace(".", "_")
+def guid_for(identifier: str, digest: str) -> str:
     return "{" + str(uuid.UUID(hashlib.md5(f"{identifier}:{digest}".encode()).hexdigest())) + "}"
 
 
-def export(library: Path, model: str, target: Path, fmi_type: str, digest: str,
-           progress: Callable[[str], None] | None = None) -> ExportReport:
+def export(library: Path, model: str, target: Path, fmi_type: str, digest: str, identifier: str,
+           modifiers: dict | None = None, progress: Callable[[str], None] | None = None) -> ExportReport:
     """Build ``target`` from ``model``; nothing is left at ``target`` if any stage fails."""
     say = progress or (lambda message: None)
     timings: dict[str, float] = {}
-    identifier = model.replace(".", "_")
 
     def stage(name: str, fn, *args):
         say(f"{model}: {name}")
@@ -35,12 +33,12 @@ def export(library: Path, model: str, target: Path, fmi_type: str, digest: str,
         timings[name] = time.perf_counter() - start
         return result
 
-    front = stage("flatten (rumoca)", flatten, library, model)
+    front = stage("flatten (rumoca)", flatten, library, model, modifiers)
     ode = stage("translate (CasADi)", translate, front)
     with tempfile.TemporaryDirectory(prefix=f"cablerobots-{identifier}-") as tmp:
         work = Path(tmp)
         sources = stage("generate C", generate, ode, identifier, front.experiment, work,
-                        guid_for(model, digest), fmi_type)
+                        guid_for(identifier, digest), fmi_type)
         binary = stage("compile (gcc)", compile_shared_library, sources)
         stage("pack", pack_fmu, sources, binary, target)
     return ExportReport(target, "builtin", True, timings,

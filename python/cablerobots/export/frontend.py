@@ -108,8 +108,42 @@ def library_sources(library: Path | str) -> list[Path]:
     return _library_files(Path(library))[1]
 
 
-def flatten(library: Path | str, model: str) -> FrontEndResult:
-    """Flatten ``model`` of ``library`` (a ``.mo`` file or a package directory) with rumoca."""
+def modelica_value(value: Any) -> str:
+    """A Python number, bool or (nested) sequence as a Modelica literal."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        if value != value or value in (float("inf"), float("-inf")):
+            raise InputError(f"modifier value {value} is not finite")
+        return repr(value) if isinstance(value, int) else repr(float(value))
+    if isinstance(value, (list, tuple)):
+        return "{" + ", ".join(modelica_value(v) for v in value) + "}"
+    if hasattr(value, "tolist"):
+        return modelica_value(value.tolist())
+    raise InputError(f"modifier value {value!r} is not a number, Boolean or array")
+
+
+WRAPPER = "CableRobotsExport__"
+
+
+def wrapper_source(model: str, modifiers: dict[str, Any], within: str | None) -> tuple[str, str]:
+    """A class extending ``model`` with ``modifiers``: (its full name, its source)."""
+    for name in modifiers:
+        if not re.fullmatch(r"[A-Za-z_]\w*(\.[A-Za-z_]\w*)*", name):
+            raise InputError(f"modifier name {name!r} is not a Modelica component name")
+    args = ", ".join(f"{k} = {modelica_value(v)}" for k, v in modifiers.items())
+    short = WRAPPER + model.split(".")[-1]
+    head = f"within {within};\n" if within else ""
+    text = f"{head}model {short}\n  extends {model}({args});\nend {short};\n"
+    return (f"{within}.{short}" if within else short), text
+
+
+def flatten(library: Path | str, model: str, modifiers: dict[str, Any] | None = None) -> FrontEndResult:
+    """Flatten ``model`` of ``library`` (a ``.mo`` file or a package directory) with rumoca.
+
+    ``modifiers`` (e.g. ``{"nElm": 7}``) are applied through a generated class that extends
+    the model, so structural parameters can be chosen at export.
+    """
     import rumoca
 
     library = Path(library).resolve()
@@ -133,8 +167,17 @@ def flatten(library: Path | str, model: str) -> FrontEndResult:
         else:
             shutil.copy2(library, isolated / library.name)
             load = isolated / library.name
+        target = model
+        if modifiers:
+            # The wrapper sits beside the library's classes, where rumoca finds them.
+            within = library.name if library.is_dir() else None
+            target, text = wrapper_source(model, modifiers, within)
+            wrapper = load.parent / f"{target.split('.')[-1]}.mo"
+            wrapper.write_text(text)
+            if not library.is_dir():
+                load = wrapper
         try:
-            compiled = rumoca.Session().load(str(load), model=model)
+            compiled = rumoca.Session().load(str(load), model=target)
             dae = compiled.to_dict("dae")
             flat = compiled.to_dict("flat")
         except rumoca.RumocaError as err:

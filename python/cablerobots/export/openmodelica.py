@@ -9,6 +9,7 @@ import tempfile
 from pathlib import Path
 
 from ..errors import BackendUnavailableError, ExportError
+from .frontend import wrapper_source
 
 OMC_TIMEOUT_S = 1800
 
@@ -28,31 +29,37 @@ def available() -> bool:
     return omc_path() is not None
 
 
-def mos_script(library: Path, model: str, fmi_type: str) -> str:
+def mos_script(library: Path, model: str, fmi_type: str, prefix: str | None = None,
+               extra_files: list[Path] | None = None) -> str:
     """The script omc runs: load the library, build the FMU, print errors."""
     load = library / "package.mo" if library.is_dir() else library
-    prefix = model.replace(".", "_")
-    return (
-        f'loadFile("{load.resolve().as_posix()}"); getErrorString();\n'
-        f'buildModelFMU({model}, version="2.0", fmuType="{fmi_type}", fileNamePrefix="{prefix}"); '
-        "getErrorString();\n"
-    )
+    prefix = prefix or model.replace(".", "_")
+    lines = [f'loadFile("{load.resolve().as_posix()}"); getErrorString();']
+    lines += [f'loadFile("{p.resolve().as_posix()}"); getErrorString();' for p in extra_files or []]
+    lines.append(f'buildModelFMU({model}, version="2.0", fmuType="{fmi_type}", fileNamePrefix="{prefix}"); '
+                 "getErrorString();")
+    return "\n".join(lines) + "\n"
 
 
-def export(library: Path, model: str, target: Path, fmi_type: str) -> Path:
+def export(library: Path, model: str, target: Path, fmi_type: str, modifiers: dict | None = None) -> Path:
     omc = omc_path()
     if omc is None:
         raise BackendUnavailableError("backend openmodelica needs omc on PATH; it is not installed here")
     with tempfile.TemporaryDirectory(prefix="cablerobots-omc-") as tmp:
         work = Path(tmp)
         script = work / "export.mos"
-        script.write_text(mos_script(library, model, fmi_type))
+        build, extra = model, []
+        if modifiers:
+            build, text = wrapper_source(model, modifiers, None)
+            extra = [work / f"{build}.mo"]
+            extra[0].write_text(text)
+        script.write_text(mos_script(library, build, fmi_type, target.stem, extra))
         try:
             result = subprocess.run([omc, str(script)], cwd=work, capture_output=True, text=True,
                                     timeout=OMC_TIMEOUT_S)
         except subprocess.TimeoutExpired:
             raise ExportError(f"omc did not finish within {OMC_TIMEOUT_S} s for {model}") from None
-        built = work / (model.replace(".", "_") + ".fmu")
+        built = work / target.name
         if result.returncode != 0 or not built.is_file():
             lines = [ln.strip() for ln in (result.stdout + result.stderr).splitlines()
                      if "Error" in ln or "error" in ln]
