@@ -7,6 +7,7 @@ import argparse
 
 def add_commands(sub: argparse._SubParsersAction) -> None:
     """Add every available study's sub-command to the parser."""
-    from . import demo
+    from . import demo, sag
 
+    sag.add_command(sub)
     demo.add_command(sub)

@@ -4,9 +4,9 @@ model SagTest "Static sag of a horizontal cable under a dead weight (the paper's
   parameter Types.Length L = 1.9 "Cable length (span)";
   parameter Types.Force T = 6 "Dead weight pulling the free end";
   parameter Integer nElm = 5 "No. of cable elements";
-  parameter Types.RotationalSpringConstant cRot = 1.3 "Rotational spring constant";
+  parameter Types.RotationalSpringConstant cRot = 1.4652 "Rotational spring constant (identified from Table 6, see Documentation)";
   parameter Types.RotationalDampingConstant dRot = 0.01 "Rotational damping constant";
-  parameter Types.LinearDensity mSpec = 0.012 "Specific mass of the cable";
+  parameter Types.LinearDensity mSpec = 0.013466 "Specific mass of the cable (identified from Table 6, see Documentation)";
   parameter Types.ModulusOfElasticity E = 125e9 "Young's modulus";
   parameter Types.Length diam = 0.005 "Cable diameter";
   parameter Types.TranslationalDampingConstant dAxial = 10 "Axial damping constant (Table 3)";
@@ -39,6 +39,12 @@ equation
 against the world), its other end on a frictionless horizontal slider pulled by a dead weight T. It starts
 straight and settles; <code>sag</code> is the vertical displacement of the mid-span mass below the chord
 (for even nElm the mean of the two masses next to mid-span). <code>dDrag</code> only damps the settling.</p>
-<p>Defaults: nElm = 5, cRot and the other values as documented in <code>cablerobots sag</code>, where
-they were identified from Table 6 by a global two-parameter least-squares fit.</p></html>"));
+<p><b>Identified parameters.</b> cRot and mSpec were identified by <code>cablerobots sag --fit</code>:
+a least-squares fit of the sag at the nine lengths of Table 6 to the experiment, with the same two
+values for every row, the dead weight held at the paper's T = 6 N and nElm = 5. Result:
+cRot = 1.465 &plusmn; 0.09 N&middot;m/rad, mSpec = 0.01347 &plusmn; 0.00016 kg/m (correlation 0.99; the sag
+depends on mSpec/T, so this is equivalently an effective tension of 5.35 N at mSpec = 0.012 kg/m).
+With them the sag misses the experiment by at most 0.081 mm (RMS 0.052 mm); the paper's own simulation
+misses by 0.118 mm (RMS 0.055 mm). The dialog value cRot = 100 N&middot;m/rad of the paper's Figure 4 makes
+the cable far too stiff in bending for this test.</p></html>"));
 end SagTest;

@@ -1,0 +1,277 @@
+"""Static sag validation against the paper's Table 6 (``cablerobots sag``).
+
+The SagTest FMU (a horizontal cable clamped at one end, its other end on a slider pulled by a
+dead weight) is run to rest at each of the nine lengths of Table 6; the sag of the mid-span
+mass is compared with the experiment. ``--fit`` identifies two global physical parameters
+(the same for all nine rows) by least squares: the bending stiffness ``cRot`` and the
+specific mass ``mSpec`` (with the dead weight held at the paper's 6 N; the sag depends on
+mSpec/T only, so this is equivalent to fitting an effective tension).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .errors import InputError, SimulationError
+from .tables import sag_table
+
+SAG_MODEL = "CableRobots.Examples.SagTest"
+DEFAULT_NELM = 5
+PAPER_MAX_ERROR_MM = 0.118  # the paper's own simulation against its experiment
+FIT_PARAMETERS = ("cRot", "mSpec")
+FIT_BOUNDS = {"cRot": (1e-3, 200.0), "mSpec": (1e-3, 0.05)}
+SETTLE_TOL_M = 1e-7  # the sag may change by at most this over the last second
+MAX_STOP_TIME_S = 80.0
+
+
+@dataclass
+class FitResult:
+    """A least-squares fit of global parameters to the nine rows of Table 6."""
+
+    values: dict[str, float]
+    standard_errors: dict[str, float]
+    correlation: float
+    rms_error_mm: float
+    max_abs_error_mm: float
+    evaluations: int
+    start: dict[str, float] = field(default_factory=dict)
+
+
+def sag_fmu(nelm: int = DEFAULT_NELM, fmu_dir: Path | str = "fmus", backend: str = "auto",
+            library: Path | None = None) -> Path:
+    """The SagTest FMU for ``nelm`` elements, built when missing or stale."""
+    from .export import ensure_fmu
+    from .library import default_library
+
+    if not isinstance(nelm, (int, np.integer)) or nelm < 1:
+        raise InputError(f"nElm must be an integer of at least 1, got {nelm}")
+    modifiers = {} if nelm == DEFAULT_NELM else {"nElm": int(nelm)}
+    return ensure_fmu(library or default_library(), SAG_MODEL, fmu_dir, backend=backend, modifiers=modifiers)
+
+
+def default_parameters(fmu: Path) -> dict[str, float]:
+    """The SagTest parameters as the FMU's start values."""
+    from .fmu import variables
+
+    names = ("nElm", "T", "cRot", "dRot", "mSpec", "E", "diam", "dAxial", "dDrag", "stiffnessRule")
+    found = variables(fmu)
+    return {n: found[n].start for n in names if n in found and found[n].start is not None}
+
+
+def simulate_sag(fmu: Path, length_m: float, parameters: dict[str, float], mode: str = "cs") -> float:
+    """Sag (m) of the mid-span mass at rest for one cable length."""
+    from .fmu import simulate
+
+    if not np.isfinite(length_m) or length_m <= 0:
+        raise InputError(f"cable length must be positive, got {length_m}")
+    start = {k: v for k, v in parameters.items() if k in FIT_PARAMETERS or k == "T"}
+    start["L"] = float(length_m)
+    stop = 10.0
+    while True:
+        result = simulate(fmu, mode, stop_time=stop, start_values=start, outputs=["sag"],
+                          output_interval=0.05, relative_tolerance=1e-8)
+        t, sag = result["time"].to_numpy(), result["sag"].to_numpy()
+        if not np.all(np.isfinite(sag)):
+            raise SimulationError(f"sag test at L = {length_m} m gave NaN")
+        last_second = sag[t >= t[-1] - 1.0]
+        if np.ptp(last_second) <= SETTLE_TOL_M:
+            return float(sag[-1])
+        if stop >= MAX_STOP_TIME_S:
+            raise SimulationError(
+                f"sag test at L = {length_m} m did not settle within {stop:g} s "
+                f"(still moving by {np.ptp(last_second) * 1e3:.2g} mm over the last second)")
+        stop *= 2
+
+
+def sag_curve(fmu: Path, lengths_m: np.ndarray, parameters: dict[str, float], mode: str = "cs",
+              progress: bool = False) -> np.ndarray:
+    """Sag (mm) at each length."""
+    iterator = lengths_m
+    if progress:
+        from tqdm import tqdm
+
+        iterator = tqdm(lengths_m, desc="sag test", unit="length", file=sys.stderr, leave=False)
+    return np.array([simulate_sag(fmu, float(length), parameters, mode) * 1e3 for length in iterator])
+
+
+def fit_parameters(fmu: Path, table: pd.DataFrame, parameters: dict[str, float], mode: str = "cs",
+                   progress: bool = False) -> FitResult:
+    """Least-squares fit of (cRot, mSpec) to the experiment column; the same values for all rows.
+
+    Standard errors come from the Jacobian at the optimum: cov = s^2 (J^T J)^-1 with
+    s^2 = RSS/(n - p).
+    """
+    from scipy.optimize import least_squares
+
+    lengths = table["length_m"].to_numpy()
+    measured = table["experiment_mm"].to_numpy()
+    start = {n: float(parameters[n]) for n in FIT_PARAMETERS}
+    scale = np.array([start[n] for n in FIT_PARAMETERS])
+    evaluations = 0
+
+    def residuals(theta: np.ndarray) -> np.ndarray:
+        nonlocal evaluations
+        evaluations += 1
+        trial = dict(parameters)
+        trial.update({n: float(v) for n, v in zip(FIT_PARAMETERS, theta * scale)})
+        if progress:
+            print(f"  fit evaluation {evaluations}: " +
+                  ", ".join(f"{n} = {trial[n]:.5g}" for n in FIT_PARAMETERS), file=sys.stderr, flush=True)
+        return sag_curve(fmu, lengths, trial, mode) - measured
+
+    lower = np.array([FIT_BOUNDS[n][0] for n in FIT_PARAMETERS]) / scale
+    upper = np.array([FIT_BOUNDS[n][1] for n in FIT_PARAMETERS]) / scale
+    solution = least_squares(residuals, np.ones(len(FIT_PARAMETERS)), bounds=(lower, upper),
+                             diff_step=1e-4, x_scale="jac", xtol=1e-10, ftol=1e-12)
+    values = solution.x * scale
+    jac = solution.jac / scale  # d residual / d parameter, in mm per unit
+    dof = max(len(measured) - len(values), 1)
+    s2 = float(solution.fun @ solution.fun) / dof
+    try:
+        cov = s2 * np.linalg.inv(jac.T @ jac)
+        errors = np.sqrt(np.diag(cov))
+        corr = float(cov[0, 1] / (errors[0] * errors[1])) if len(values) == 2 else float("nan")
+    except np.linalg.LinAlgError:
+        errors, corr = np.full(len(values), np.nan), float("nan")
+    return FitResult(
+        values={n: float(v) for n, v in zip(FIT_PARAMETERS, values)},
+        standard_errors={n: float(e) for n, e in zip(FIT_PARAMETERS, errors)},
+        correlation=corr,
+        rms_error_mm=float(np.sqrt(np.mean(solution.fun ** 2))),
+        max_abs_error_mm=float(np.max(np.abs(solution.fun))),
+        evaluations=evaluations,
+        start=start,
+    )
+
+
+def compare(table: pd.DataFrame, model_mm: np.ndarray) -> pd.DataFrame:
+    """The sag.csv table: experiment, the paper's simulation, ours and our error."""
+    return pd.DataFrame({
+        "length_m": table["length_m"],
+        "experiment_mm": table["experiment_mm"],
+        "paper_sim_mm": table["paper_sim_mm"],
+        "model_mm": model_mm,
+        "abs_error_mm": np.abs(model_mm - table["experiment_mm"].to_numpy()),
+    })
+
+
+def plot(frame: pd.DataFrame, path: Path, title: str) -> Path:
+    """sag.png: sag against length (experiment, paper, ours) and the errors."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .output import save_figure
+
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 6.5), sharex=True,
+                                      gridspec_kw={"height_ratios": [2.2, 1]})
+    L = frame["length_m"]
+    top.plot(L, frame["experiment_mm"], "ko", label="experiment (Table 6)")
+    top.plot(L, frame["paper_sim_mm"], "s", mfc="none", color="tab:blue", label="paper simulation (Dymola)")
+    top.plot(L, frame["model_mm"], "-x", color="tab:red", label="this model (FMU)")
+    top.set_ylabel("sag (mm)")
+    top.set_title(title)
+    top.grid(alpha=0.3)
+    top.legend()
+    bottom.plot(L, (frame["paper_sim_mm"] - frame["experiment_mm"]).abs(), "s", mfc="none",
+                color="tab:blue", label="paper |error|")
+    bottom.plot(L, frame["abs_error_mm"], "-x", color="tab:red", label="this model |error|")
+    bottom.axhline(PAPER_MAX_ERROR_MM, color="tab:blue", ls=":", lw=1, label="paper max 0.118 mm")
+    bottom.set_xlabel("cable length (m)")
+    bottom.set_ylabel("|error| (mm)")
+    bottom.grid(alpha=0.3)
+    bottom.legend(fontsize=8)
+    return save_figure(fig, path)
+
+
+@dataclass
+class SagReport:
+    table: pd.DataFrame
+    summary: dict
+    passed: bool
+
+
+def run(nelm: int = DEFAULT_NELM, out: Path | str = "results/sag", fit: bool = False, mode: str = "cs",
+        fmu_dir: Path | str = "fmus", backend: str = "auto", progress: bool = True) -> SagReport:
+    """The whole study: (fit,) simulate the nine lengths, write sag.csv, sag.png, summary.json."""
+    from .output import write_csv, write_json
+
+    out = Path(out)
+    started = time.perf_counter()
+    fmu = sag_fmu(nelm, fmu_dir, backend)
+    parameters = default_parameters(fmu)
+    table = sag_table()
+    fit_result = None
+    if fit:
+        fit_result = fit_parameters(fmu, table, parameters, mode, progress)
+        parameters.update(fit_result.values)
+    model_mm = sag_curve(fmu, table["length_m"].to_numpy(), parameters, mode, progress)
+    frame = compare(table, model_mm)
+    errors = frame["abs_error_mm"].to_numpy()
+    summary = {
+        "max_abs_error_mm": float(errors.max()),
+        "rms_error_mm": float(np.sqrt(np.mean(errors ** 2))),
+        "paper_max_abs_error_mm": float((table["paper_sim_mm"] - table["experiment_mm"]).abs().max()),
+        "paper_rms_error_mm": float(np.sqrt(np.mean((table["paper_sim_mm"] - table["experiment_mm"]) ** 2))),
+        "threshold_mm": PAPER_MAX_ERROR_MM,
+        "passed": bool(errors.max() <= PAPER_MAX_ERROR_MM),
+        "parameters": {**parameters, "nElm": int(nelm)},
+        "mode": mode,
+        "fmu": str(fmu),
+        "wall_time_s": time.perf_counter() - started,
+    }
+    if fit_result is not None:
+        summary["fit"] = {
+            "parameters": fit_result.values,
+            "standard_errors": fit_result.standard_errors,
+            "correlation": fit_result.correlation,
+            "start": fit_result.start,
+            "evaluations": fit_result.evaluations,
+            "method": "scipy.optimize.least_squares (trust-region reflective) on the nine Table 6 rows, "
+                      "global parameters, dead weight fixed at T",
+        }
+    write_csv(frame, out / "sag.csv")
+    plot(frame, out / "sag.png",
+         f"Cable sag, nElm = {nelm}, cRot = {parameters['cRot']:.3g} N·m/rad, mSpec = {parameters['mSpec']:.4g} kg/m")
+    write_json(summary, out / "summary.json")
+    return SagReport(frame, summary, summary["passed"])
+
+
+def format_report(report: SagReport) -> str:
+    lines = [report.table.to_string(index=False, float_format=lambda v: f"{v:.3f}")]
+    s = report.summary
+    lines.append(f"max |error| {s['max_abs_error_mm']:.3f} mm, RMS {s['rms_error_mm']:.3f} mm "
+                 f"(paper: {s['paper_max_abs_error_mm']:.3f} / {s['paper_rms_error_mm']:.3f} mm)")
+    if "fit" in s:
+        f = s["fit"]
+        lines.append("fit: " + ", ".join(
+            f"{n} = {v:.5g} ± {f['standard_errors'][n]:.2g}" for n, v in f["parameters"].items())
+            + f" (correlation {f['correlation']:.2f}, {f['evaluations']} evaluations)")
+    lines.append("PASS" if report.passed else f"FAIL: max error above {PAPER_MAX_ERROR_MM} mm")
+    return "\n".join(lines)
+
+
+def _command(args: argparse.Namespace) -> int:
+    report = run(args.nelm, args.out, args.fit, args.mode, args.fmus, args.backend)
+    print(format_report(report))
+    print(f"wrote {Path(args.out) / 'sag.csv'}, sag.png, summary.json")
+    return 0 if report.passed else 1
+
+
+def add_command(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("sag", help="static sag validation against the paper's Table 6")
+    p.add_argument("--nelm", type=int, default=DEFAULT_NELM, help="number of cable elements (default 5)")
+    p.add_argument("--out", default="results/sag", help="output directory")
+    p.add_argument("--fit", action="store_true", help="fit cRot and mSpec (global) to the experiment first")
+    p.add_argument("--mode", default="cs", choices=["me", "cs"], help="FMI mode (default cs)")
+    p.add_argument("--fmus", default="fmus", help="where FMUs are built")
+    p.add_argument("--backend", default="auto", choices=["auto", "builtin", "openmodelica"])
+    p.set_defaults(func=_command)
