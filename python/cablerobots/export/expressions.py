@@ -9,6 +9,7 @@ inlined by interpreting their algorithm section symbolically.
 from __future__ import annotations
 
 import math
+import re
 from typing import Any, Callable
 
 import casadi as ca
@@ -168,6 +169,20 @@ class Evaluator:
     def where(self, node: Any) -> str:
         span = _find_span(node)
         return self.sources.locate(span, _find_name(node))
+
+    def check_tuple_targets(self, targets: list, node: Any) -> None:
+        """Refuse ``(, b) = f(x)`` and ``(a, , c) := f(x)``: rumoca 0.9.13 drops the empty
+        slots, which would shift the outputs onto the wrong targets. Seen only in the
+        source text: the commas before a target."""
+        for target in targets:
+            before = self.sources.preceding(_find_span(target))
+            # "(," or ", ," right before a target: an empty slot was dropped
+            gap = before is not None and re.search(r"[(,]\s*,\s*$", before) is not None
+            if gap:
+                raise self.unsupported(
+                    "a skipped output in a function call target list, like (, b) = f(x) "
+                    "(rumoca 0.9.13 loses the position: name every output up to the last one used)",
+                    node)
 
     # -- entry -----------------------------------------------------------------------------
     def eval(self, node: Any, scope: Scope | None = None) -> Array:
@@ -571,6 +586,7 @@ class Evaluator:
             name = ".".join(part["ident"] for part in body["comp"]["parts"])
         node = {"FunctionCall": {"name": name, "args": body.get("args") or [],
                                  "span": body.get("span")}}
+        self.check_tuple_targets(outputs, statement)
         value = self.eval_multi(node, scope)
         values = value.items if isinstance(value, TupleValue) else [value]
         for target, val in zip(outputs, values):

@@ -402,6 +402,9 @@ class Translator:
 
     def _residual(self, node: dict, evaluator: Evaluator, origin: str, where: str) -> list:
         body = node.get("Binary") if isinstance(node, dict) else None
+        if body and body.get("op") == "Sub" and "FunctionCall" in body["rhs"]:
+            lhs = body["lhs"]
+            evaluator.check_tuple_targets(lhs["Tuple"]["elements"] if "Tuple" in lhs else [lhs], node)
         if body and body.get("op") == "Sub" and "Tuple" in body["lhs"]:
             lhs = evaluator.eval_multi(body["lhs"])
             rhs = evaluator.eval_multi(body["rhs"])
