@@ -663,6 +663,7 @@ class Evaluator:
             scope.local[name] = _elementwise(lambda x, y: _if_else(cond, x, y), a, b)
 
     def _run_while(self, body, scope: Scope, node) -> None:
+        body = body.get("block", body)  # rumoca 0.9.13: {"While": {"block": {"cond", "stmts"}}}
         for _ in range(100000):
             cond = to_number(self.scalar(body["cond"], scope))
             if cond is None:
