@@ -121,6 +121,23 @@ def _fmpy_input_fixes(mode: str, interpolate: bool):
         simulation.Input, sundials.CVodeSolver = base_input, base_solver
 
 
+def _check_start_values(fmu: Path, start_values: Mapping[str, float]) -> None:
+    """fmpy (with validate=False) silently skips start values it cannot set; refuse them."""
+    if not start_values:
+        return
+    from fmpy import read_model_description
+
+    found = {v.name: v for v in read_model_description(str(fmu)).modelVariables}
+    for name in start_values:
+        v = found.get(name)
+        if v is None:
+            raise InputError(f"{fmu.name} has no variable {name!r} to set a start value for")
+        if not (v.causality in ("parameter", "input")
+                or (v.variability != "constant" and v.initial in ("exact", "approx"))):
+            raise InputError(f"start value of {name} cannot be set: it is a {v.causality} "
+                             f"{v.variability} variable of {fmu.name} (initial={v.initial})")
+
+
 def _can_interpolate_inputs(fmu: Path) -> bool:
     from fmpy import read_model_description
 
@@ -154,6 +171,7 @@ def simulate(
     for name, value in (start_values or {}).items():
         if not np.isfinite(float(value)):
             raise InputError(f"start value of {name} is not finite: {value}")
+    _check_start_values(fmu, start_values or {})
     log = _LogCollector()
     # Co-Simulation: hand the FMU the slopes of the (piecewise linear) inputs where it can
     # use them, so CS integrates the same input signal as ME instead of a step-wise hold.
