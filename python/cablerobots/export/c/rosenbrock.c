@@ -1,0 +1,716 @@
+/*
+ * rosenbrock.c -- RODAS4: L-stable, stiffly accurate Rosenbrock method of
+ * order 4 with embedded order-3 error estimate, 6 stages, with step-size
+ * control.  Used by the Co-Simulation interface of the generated FMUs.
+ *
+ * Method and coefficients:
+ *   E. Hairer, G. Wanner, "Solving Ordinary Differential Equations II.
+ *   Stiff and Differential-Algebraic Problems", 2nd ed., Springer 1996,
+ *   Section IV.7 (method RODAS).  The numerical values are those of the
+ *   RODAS4 coefficient set (METH = 1 of the coefficient routine ROCOE) of
+ *   Hairer's Fortran code rodas.f (http://www.unige.ch/~hairer/prog/stiff/).
+ *   They were taken from public copies of that routine and cross-checked
+ *   digit by digit against three copies that agree on all 16 digits: an f2c
+ *   translation of rodas.f, the "Rodas4" coefficient routine of the KPP
+ *   Rosenbrock integrator (ros_A/ros_C form, Sandu et al.), and a
+ *   Fortran-90 RODAS4 coefficient routine.
+ *   tests/test_rosenbrock.py checks the Rosenbrock order conditions up to
+ *   order 4 (embedded: 3) on these values to 1e-12, L-stability, and the
+ *   observed order of convergence, and shows that those checks fail when a
+ *   single coefficient is perturbed.
+
+ * Formulation (as in rodas.f): with W = I/(h*gamma) - J, J = df/dx(t0,x0),
+ *   W k_i = f(t0 + alpha_i h, x0 + sum_{j<i} a_ij k_j)
+ *           + sum_{j<i} (c_ij / h) k_j + h d_i df/dt(t0,x0),   i = 1..6
+ *   x1  = x0 + sum_i b_i k_i,  with b = (a51, a52, a53, a54, 1, 1)
+ *   err = k_6                 (the embedded solution is x1 - k_6 = stage 6)
+ * One LU factorisation of W per step attempt, reused by the 6 solves.
+ *
+ * Step-size control: weighted RMS norm with weights
+ *   w_i = atol_i + rtol * max(|x0_i|, |x1_i|),
+ * h_new = h * clamp(safety * err^(-1/4), fac_min, fac_max), combined with
+ * Gustafsson's predictive controller as in rodas.f; no growth right after a
+ * rejection; the initial step size is chosen with Hairer's heuristic
+ * (Hairer/Norsett/Wanner, "Solving ODEs I", Sec. II.4).
+ *
+ * No global mutable state, no I/O, no exit(): thread-safe per rb_solver.
+ */
+#include "rosenbrock.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ------------------------------------------------------------------------ */
+/* RODAS4 coefficients (rodas.f, ROCOE, METH=1)                              */
+/* ------------------------------------------------------------------------ */
+#define RB_STAGES 6
+
+static const double RB_GAMMA = 0.25;
+
+/* alpha_i = c_i in rodas.f: stage i is evaluated at t0 + alpha_i*h */
+static const double RB_ALPHA[RB_STAGES] = {0.0, 0.386, 0.21, 0.63, 1.0, 1.0};
+
+/* d_i = gamma_i = sum_j gamma_ij: coefficients of h*df/dt */
+static const double RB_D[RB_STAGES] = {
+    0.2500000000000000e+00, -0.1043000000000000e+00, 0.1035000000000000e+00,
+    -0.3620000000000023e-01, 0.0, 0.0};
+
+/* a_ij (strictly lower triangular, row i = stage i) */
+static const double RB_A[RB_STAGES][RB_STAGES] = {
+    {0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.1544000000000000e+01, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.9466785280815826e+00, 0.2557011698983284e+00, 0.0, 0.0, 0.0, 0.0},
+    {0.3314825187068521e+01, 0.2896124015972201e+01, 0.9986419139977817e+00, 0.0, 0.0, 0.0},
+    {0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02,
+     -0.6878860361058950e+00, 0.0, 0.0},
+    {0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02,
+     -0.6878860361058950e+00, 1.0, 0.0}};
+
+/* c_ij (strictly lower triangular): coefficients of k_j / h */
+static const double RB_C[RB_STAGES][RB_STAGES] = {
+    {0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {-0.5668800000000000e+01, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {-0.2430093356833875e+01, -0.2063599157091915e+00, 0.0, 0.0, 0.0, 0.0},
+    {-0.1073529058151375e+00, -0.9594562251023355e+01, -0.2047028614809616e+02, 0.0, 0.0, 0.0},
+    {0.7496443313967647e+01, -0.1024680431464352e+02, -0.3399990352819905e+02,
+     0.1170890893206160e+02, 0.0, 0.0},
+    {0.8083246795921522e+01, -0.7981132988064893e+01, -0.3152159432874371e+02,
+     0.1631930543123136e+02, -0.6058818238834054e+01, 0.0}};
+
+/* b_i: weights of the solution (stiffly accurate: b_i = a_6i, b_6 = 1) */
+static const double RB_B[RB_STAGES] = {
+    0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02,
+    -0.6878860361058950e+00, 1.0, 1.0};
+
+/* exponent of the step-size controller: the error estimate is O(h^4) */
+#define RB_ERR_EXPONENT 0.25
+
+/* defaults */
+#define RB_DEFAULT_RTOL 1e-6
+#define RB_DEFAULT_ATOL 1e-8
+#define RB_DEFAULT_MAX_STEPS 1000000L
+
+/* reasons for a rejected step attempt (decide the code when h underflows) */
+enum { FAIL_NONE = 0, FAIL_ERROR, FAIL_NONFINITE, FAIL_RHS, FAIL_SINGULAR };
+
+/* ------------------------------------------------------------------------ */
+/* small helpers                                                             */
+/* ------------------------------------------------------------------------ */
+static int all_finite(const double *v, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i)
+        if (!isfinite(v[i]))
+            return 0;
+    return 1;
+}
+
+/* Dense LU factorisation with partial pivoting, column-major A (n*n),
+ * overwritten by L (unit lower, below the diagonal) and U.  Rows are swapped
+ * over the full width (LAPACK getrf convention).  Returns 0, or 1 if a
+ * pivot is zero or not finite. */
+static int lu_factor(double *A, int *piv, int n)
+{
+    int i, j, k;
+    for (k = 0; k < n; ++k) {
+        double *colk = A + (size_t)k * (size_t)n;
+        int p = k;
+        double amax = fabs(colk[k]), inv;
+        for (i = k + 1; i < n; ++i) {
+            double a = fabs(colk[i]);
+            if (a > amax) {
+                amax = a;
+                p = i;
+            }
+        }
+        piv[k] = p;
+        if (!(amax > 0.0) || !isfinite(amax))
+            return 1;
+        if (p != k) {
+            for (j = 0; j < n; ++j) {
+                double *c = A + (size_t)j * (size_t)n;
+                double tmp = c[k];
+                c[k] = c[p];
+                c[p] = tmp;
+            }
+        }
+        inv = 1.0 / colk[k];
+        for (i = k + 1; i < n; ++i)
+            colk[i] *= inv;
+        for (j = k + 1; j < n; ++j) {
+            double *colj = A + (size_t)j * (size_t)n;
+            double akj = colj[k];
+            if (akj != 0.0)
+                for (i = k + 1; i < n; ++i)
+                    colj[i] -= colk[i] * akj;
+        }
+    }
+    return 0;
+}
+
+/* Solve (LU) x = b in place. */
+static void lu_solve(const double *LU, const int *piv, int n, double *b)
+{
+    int i, k;
+    for (k = 0; k < n; ++k) {
+        int p = piv[k];
+        if (p != k) {
+            double tmp = b[k];
+            b[k] = b[p];
+            b[p] = tmp;
+        }
+    }
+    for (k = 0; k < n; ++k) {
+        const double *colk = LU + (size_t)k * (size_t)n;
+        double bk = b[k];
+        if (bk != 0.0)
+            for (i = k + 1; i < n; ++i)
+                b[i] -= colk[i] * bk;
+    }
+    for (k = n - 1; k >= 0; --k) {
+        const double *colk = LU + (size_t)k * (size_t)n;
+        double bk = b[k] / colk[k];
+        b[k] = bk;
+        if (bk != 0.0)
+            for (i = 0; i < k; ++i)
+                b[i] -= colk[i] * bk;
+    }
+}
+
+static double clampd(double v, double lo, double hi)
+{
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
+/* weighted RMS of v with weights atol_i + rtol*max(|a_i|, |b_i|) */
+static double wrms(const double *v, const double *a, const double *b, const double *atol,
+                   double rtol, int n)
+{
+    double sum = 0.0;
+    int i;
+    for (i = 0; i < n; ++i) {
+        double w = atol[i] + rtol * fmax(fabs(a[i]), fabs(b[i]));
+        double r;
+        if (!(w > DBL_MIN))
+            w = DBL_MIN;
+        r = v[i] / w;
+        sum += r * r;
+    }
+    return sqrt(sum / (double)n);
+}
+
+/* ------------------------------------------------------------------------ */
+/* life cycle                                                                */
+/* ------------------------------------------------------------------------ */
+rb_solver *rb_create(int n)
+{
+    rb_solver *s;
+    size_t m, nn;
+    int i;
+    if (n < 0)
+        return NULL;
+    m = (size_t)(n > 0 ? n : 1);
+    if (m > ((size_t)-1) / sizeof(double) / m / 2)
+        return NULL;
+    nn = m * m;
+    s = (rb_solver *)calloc(1, sizeof(*s));
+    if (!s)
+        return NULL;
+    s->n = n;
+    s->rtol = RB_DEFAULT_RTOL;
+    s->h = 0.0;
+    s->hmax = 0.0;
+    s->max_steps = RB_DEFAULT_MAX_STEPS;
+    s->safety = 0.9;
+    s->fac_min = 0.2;
+    s->fac_max = 6.0;
+    s->atol_default = (double *)malloc(m * sizeof(double));
+    s->J = (double *)malloc(nn * sizeof(double));
+    s->LU = (double *)malloc(nn * sizeof(double));
+    s->piv = (int *)malloc(m * sizeof(int));
+    s->dfdt = (double *)malloc(m * sizeof(double));
+    s->f0 = (double *)malloc(m * sizeof(double));
+    s->k = (double *)malloc((size_t)RB_STAGES * m * sizeof(double));
+    s->ystage = (double *)malloc(m * sizeof(double));
+    s->fstage = (double *)malloc(m * sizeof(double));
+    s->xnew = (double *)malloc(m * sizeof(double));
+    s->xprev = (double *)malloc(m * sizeof(double));
+    if (!s->atol_default || !s->J || !s->LU || !s->piv || !s->dfdt || !s->f0 || !s->k ||
+        !s->ystage || !s->fstage || !s->xnew || !s->xprev) {
+        rb_free(s);
+        return NULL;
+    }
+    for (i = 0; i < n; ++i)
+        s->atol_default[i] = RB_DEFAULT_ATOL;
+    s->atol = s->atol_default;
+    rb_reset(s);
+    return s;
+}
+
+void rb_free(rb_solver *s)
+{
+    if (!s)
+        return;
+    free(s->atol_default);
+    free(s->J);
+    free(s->LU);
+    free(s->piv);
+    free(s->dfdt);
+    free(s->f0);
+    free(s->k);
+    free(s->ystage);
+    free(s->fstage);
+    free(s->xnew);
+    free(s->xprev);
+    free(s);
+}
+
+void rb_reset(rb_solver *s)
+{
+    if (!s)
+        return;
+    s->h = 0.0;
+    s->h_acc = 0.0;
+    s->err_acc = 1.0;
+    s->have_acc = 0;
+    s->last_rejected = 0;
+}
+
+const char *rb_strerror(int code)
+{
+    switch (code) {
+    case RB_OK:
+        return "success";
+    case RB_STEP_TOO_SMALL:
+        return "step size became too small (repeated error test failures or non-finite values)";
+    case RB_TOO_MANY_STEPS:
+        return "maximum number of steps exceeded";
+    case RB_RHS_FAILED:
+        return "right-hand side evaluation failed";
+    case RB_JAC_FAILED:
+        return "Jacobian evaluation failed";
+    case RB_SINGULAR:
+        return "iteration matrix is singular";
+    case RB_NO_MEMORY:
+        return "out of memory";
+    case RB_BAD_INPUT:
+        return "bad input (NULL argument, NaN/Inf in state, tend <= t or invalid tolerances)";
+    default:
+        return "unknown error code";
+    }
+}
+
+int rb_tableau(double *gamma, double *alpha, double *d, double *a, double *c, double *b)
+{
+    int i, j;
+    if (gamma)
+        *gamma = RB_GAMMA;
+    for (i = 0; i < RB_STAGES; ++i) {
+        if (alpha)
+            alpha[i] = RB_ALPHA[i];
+        if (d)
+            d[i] = RB_D[i];
+        if (b)
+            b[i] = RB_B[i];
+        for (j = 0; j < RB_STAGES; ++j) {
+            if (a)
+                a[i * RB_STAGES + j] = RB_A[i][j];
+            if (c)
+                c[i * RB_STAGES + j] = RB_C[i][j];
+        }
+    }
+    return RB_STAGES;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Jacobian: user-supplied or forward differences                            */
+/* ------------------------------------------------------------------------ */
+static int eval_jacobian(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double t,
+                         const double *x)
+{
+    int n = s->n, i, j;
+    size_t nn = (size_t)n * (size_t)n;
+    memset(s->J, 0, nn * sizeof(double));
+    memset(s->dfdt, 0, (size_t)n * sizeof(double));
+    s->njev++;
+    if (jac) {
+        if (jac(ctx, t, x, s->J, s->dfdt) != 0)
+            return RB_JAC_FAILED;
+    } else {
+        /* forward differences around (t, x); needs s->f0 = f(t, x) */
+        const double sqeps = sqrt(DBL_EPSILON);
+        double *y = s->ystage, *f = s->fstage, dt;
+        memcpy(y, x, (size_t)n * sizeof(double));
+        for (j = 0; j < n; ++j) {
+            double xj = y[j];
+            double del = sqrt(DBL_EPSILON * fmax(1e-5, fabs(xj)));
+            double *col = s->J + (size_t)j * (size_t)n;
+            y[j] = xj + del;
+            del = y[j] - xj; /* exactly representable increment */
+            s->nfev++;
+            if (rhs(ctx, t, y, f) != 0)
+                return RB_JAC_FAILED;
+            for (i = 0; i < n; ++i)
+                col[i] = (f[i] - s->f0[i]) / del;
+            y[j] = xj;
+        }
+        dt = sqeps * fmax(1e-5, fabs(t));
+        dt = (t + dt) - t;
+        s->nfev++;
+        if (rhs(ctx, t + dt, y, f) != 0)
+            return RB_JAC_FAILED;
+        for (i = 0; i < n; ++i)
+            s->dfdt[i] = (f[i] - s->f0[i]) / dt;
+    }
+    if (!all_finite(s->J, (int)nn) || !all_finite(s->dfdt, n))
+        return RB_JAC_FAILED;
+    return RB_OK;
+}
+
+/* ------------------------------------------------------------------------ */
+/* initial step size (Hairer, Norsett, Wanner I, Sec. II.4)                  */
+/* ------------------------------------------------------------------------ */
+static double initial_step(rb_solver *s, void *ctx, rb_rhs_fn rhs, double t, const double *x,
+                           const double *atol, double hlim)
+{
+    int n = s->n, i;
+    double d0 = 0.0, d1 = 0.0, d2 = 0.0, h0, h1, dmax;
+    double *y = s->ystage, *f1 = s->fstage;
+    for (i = 0; i < n; ++i) {
+        double sc = atol[i] + s->rtol * fabs(x[i]), r0, r1;
+        if (!(sc > DBL_MIN))
+            sc = DBL_MIN;
+        r0 = x[i] / sc;
+        r1 = s->f0[i] / sc;
+        d0 += r0 * r0;
+        d1 += r1 * r1;
+    }
+    d0 = sqrt(d0 / n);
+    d1 = sqrt(d1 / n);
+    h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
+    if (!(h0 <= hlim))
+        h0 = hlim;
+    for (i = 0; i < n; ++i)
+        y[i] = x[i] + h0 * s->f0[i];
+    s->nfev++;
+    if (rhs(ctx, t + h0, y, f1) != 0 || !all_finite(f1, n))
+        return h0; /* the error control will sort it out */
+    for (i = 0; i < n; ++i) {
+        double sc = atol[i] + s->rtol * fabs(x[i]), r;
+        if (!(sc > DBL_MIN))
+            sc = DBL_MIN;
+        r = (f1[i] - s->f0[i]) / sc;
+        d2 += r * r;
+    }
+    d2 = sqrt(d2 / n) / h0;
+    dmax = fmax(d1, d2);
+    if (dmax <= 1e-15)
+        h1 = fmax(1e-6, h0 * 1e-3);
+    else
+        h1 = pow(0.01 / dmax, RB_ERR_EXPONENT);
+    h1 = fmin(100.0 * h0, h1);
+    if (!(h1 > 0.0) || !isfinite(h1))
+        h1 = h0;
+    return fmin(h1, hlim);
+}
+
+/* ------------------------------------------------------------------------ */
+/* one RODAS4 step attempt of size h from (t, x); LU of W already in s->LU.  */
+/* Returns 0 (xnew and k_6 computed), 1 recoverable rhs failure,             */
+/* 2 non-finite value, -1 unrecoverable rhs failure.                         */
+/* ------------------------------------------------------------------------ */
+static int rodas_stages(rb_solver *s, void *ctx, rb_rhs_fn rhs, double t, double h,
+                        const double *x)
+{
+    int n = s->n, i, j, st;
+    double *y = s->ystage, *f = s->fstage, *k = s->k;
+    const double hinv = 1.0 / h;
+
+    for (st = 0; st < RB_STAGES; ++st) {
+        double *kst = k + (size_t)st * (size_t)n;
+        const double hd = h * RB_D[st];
+        if (st == 0) {
+            memcpy(kst, s->f0, (size_t)n * sizeof(double));
+        } else {
+            int rc;
+            memcpy(y, x, (size_t)n * sizeof(double));
+            for (j = 0; j < st; ++j) {
+                const double a = RB_A[st][j];
+                const double *kj = k + (size_t)j * (size_t)n;
+                if (a != 0.0)
+                    for (i = 0; i < n; ++i)
+                        y[i] += a * kj[i];
+            }
+            s->nfev++;
+            rc = rhs(ctx, t + RB_ALPHA[st] * h, y, f);
+            if (rc < 0)
+                return -1;
+            if (rc > 0)
+                return 1;
+            if (!all_finite(f, n))
+                return 2;
+            memcpy(kst, f, (size_t)n * sizeof(double));
+            for (j = 0; j < st; ++j) {
+                const double c = RB_C[st][j] * hinv;
+                const double *kj = k + (size_t)j * (size_t)n;
+                for (i = 0; i < n; ++i)
+                    kst[i] += c * kj[i];
+            }
+        }
+        if (hd != 0.0)
+            for (i = 0; i < n; ++i)
+                kst[i] += hd * s->dfdt[i];
+        lu_solve(s->LU, s->piv, n, kst);
+        if (!all_finite(kst, n))
+            return 2;
+    }
+    for (i = 0; i < n; ++i) {
+        double v = x[i];
+        for (st = 0; st < RB_STAGES; ++st)
+            v += RB_B[st] * k[(size_t)st * (size_t)n + (size_t)i];
+        s->xnew[i] = v;
+    }
+    if (!all_finite(s->xnew, n))
+        return 2;
+    return 0;
+}
+
+/* ------------------------------------------------------------------------ */
+/* driver                                                                    */
+/* ------------------------------------------------------------------------ */
+int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp, double tend,
+               double *x)
+{
+    int n, i, have_f0 = 0, have_jac = 0, have_prev = 0, fail = FAIL_NONE;
+    double t, tprev = 0.0, h, hmax, rtol, safety, fac_min, fac_max;
+    const double *atol;
+    long max_steps, attempts = 0;
+
+    if (!s || !rhs || !tp)
+        return RB_BAD_INPUT;
+    n = s->n;
+    t = *tp;
+    if (n > 0 && !x)
+        return RB_BAD_INPUT;
+    if (!isfinite(t) || !isfinite(tend) || !(tend > t))
+        return RB_BAD_INPUT;
+    if (!all_finite(x, n))
+        return RB_BAD_INPUT;
+    rtol = s->rtol;
+    atol = s->atol ? s->atol : s->atol_default;
+    if (!isfinite(rtol) || rtol < 0.0)
+        return RB_BAD_INPUT;
+    for (i = 0; i < n; ++i)
+        if (!isfinite(atol[i]) || atol[i] < 0.0 || (atol[i] == 0.0 && rtol == 0.0))
+            return RB_BAD_INPUT;
+    if (n == 0) {
+        *tp = tend;
+        return RB_OK;
+    }
+    hmax = (s->hmax > 0.0 && isfinite(s->hmax)) ? s->hmax : HUGE_VAL;
+    max_steps = s->max_steps > 0 ? s->max_steps : RB_DEFAULT_MAX_STEPS;
+    safety = (s->safety > 0.0 && s->safety <= 1.0) ? s->safety : 0.9;
+    fac_min = (s->fac_min > 0.0 && s->fac_min < 1.0) ? s->fac_min : 0.2;
+    fac_max = (s->fac_max > 1.0 && isfinite(s->fac_max)) ? s->fac_max : 6.0;
+    h = s->h;
+    if (!(h > 0.0) || !isfinite(h))
+        h = 0.0;
+
+    while (t < tend) {
+        const double hmin = 16.0 * DBL_EPSILON * fmax(fabs(t), fabs(tend));
+        const double rem = tend - t;
+        double h_use, err, ratio;
+        int last, rc;
+
+        /* f and Jacobian at the current accepted point (reused after a rejection) */
+        if (!have_f0) {
+            s->nfev++;
+            rc = rhs(ctx, t, x, s->f0);
+            if (rc < 0) {
+                *tp = t;
+                return RB_RHS_FAILED;
+            }
+            if (rc != 0 || !all_finite(s->f0, n)) {
+                /* f fails at the freshly accepted point: nothing a smaller step
+                 * from here can fix, so undo that step and retry it smaller */
+                if (!have_prev) {
+                    *tp = t;
+                    return RB_RHS_FAILED;
+                }
+                memcpy(x, s->xprev, (size_t)n * sizeof(double));
+                t = tprev;
+                have_prev = 0;
+                have_jac = 0;
+                s->naccepted--;
+                s->nrejected++;
+                s->last_rejected = 1;
+                fail = (rc != 0) ? FAIL_RHS : FAIL_NONFINITE;
+                h = 0.25 * s->h_last;
+                if (h < 16.0 * DBL_EPSILON * fmax(fabs(t), fabs(tend))) {
+                    *tp = t;
+                    s->h = s->h_last;
+                    return fail == FAIL_RHS ? RB_RHS_FAILED : RB_STEP_TOO_SMALL;
+                }
+                continue;
+            }
+            have_f0 = 1;
+        }
+        if (rem <= hmin || !isfinite(1.0 / (rem * RB_GAMMA))) {
+            /* a sliver of an interval (rounding in the caller's time grid): one explicit
+             * Euler step; its error rem*|f| is at the level of the rounding of t */
+            for (i = 0; i < n; ++i)
+                s->xnew[i] = x[i] + rem * s->f0[i];
+            if (!all_finite(s->xnew, n)) {
+                *tp = t;
+                return RB_STEP_TOO_SMALL;
+            }
+            memcpy(x, s->xnew, (size_t)n * sizeof(double));
+            s->nsteps++;
+            s->naccepted++;
+            t = tend;
+            break;
+        }
+        if (!have_jac) {
+            rc = eval_jacobian(s, ctx, rhs, jac, t, x);
+            if (rc != RB_OK) {
+                *tp = t;
+                return rc;
+            }
+            have_jac = 1;
+        }
+        if (h == 0.0) {
+            h = initial_step(s, ctx, rhs, t, x, atol, fmin(rem, hmax));
+            if (h < hmin)
+                h = hmin;
+        }
+        if (h > hmax)
+            h = hmax;
+
+        /* land exactly on tend without a tiny last step */
+        last = 0;
+        if (1.1 * h >= rem) {
+            h_use = rem;
+            last = 1;
+        } else if (2.0 * h > rem) {
+            h_use = 0.5 * rem;
+        } else {
+            h_use = h;
+        }
+
+        if (attempts >= max_steps) {
+            *tp = t;
+            s->h = h;
+            return RB_TOO_MANY_STEPS;
+        }
+        attempts++;
+        s->nsteps++;
+
+        /* W = I/(h*gamma) - J, factorised once for all stages */
+        {
+            const size_t nn = (size_t)n * (size_t)n;
+            const double diag = 1.0 / (h_use * RB_GAMMA);
+            for (i = 0; i < (int)nn; ++i)
+                s->LU[i] = -s->J[i];
+            for (i = 0; i < n; ++i)
+                s->LU[(size_t)i * (size_t)n + (size_t)i] += diag;
+            s->nlu++;
+            rc = lu_factor(s->LU, s->piv, n);
+        }
+        if (rc != 0) {
+            fail = FAIL_SINGULAR;
+            ratio = 0.5;
+        } else {
+            rc = rodas_stages(s, ctx, rhs, t, h_use, x);
+            if (rc < 0) {
+                *tp = t;
+                s->h = h;
+                return RB_RHS_FAILED;
+            }
+            if (rc == 1) {
+                fail = FAIL_RHS;
+                ratio = 0.25;
+            } else if (rc == 2) {
+                fail = FAIL_NONFINITE;
+                ratio = 0.25;
+            } else {
+                err = wrms(s->k + (size_t)(RB_STAGES - 1) * (size_t)n, x, s->xnew, atol, rtol, n);
+                if (!isfinite(err)) {
+                    fail = FAIL_NONFINITE;
+                    ratio = 0.25;
+                } else if (err <= 1.0) {
+                    /* ---- accept ---- */
+                    const double e = fmax(err, 1e-10);
+                    const double ratio_plain = safety * pow(e, -RB_ERR_EXPONENT);
+                    const int was_rejected = s->last_rejected;
+                    ratio = ratio_plain;
+                    if (s->have_acc) {
+                        /* predictive controller of Gustafsson (as in rodas.f) */
+                        double rg = (h_use / s->h_acc) * safety *
+                                    pow(s->err_acc / (e * e), RB_ERR_EXPONENT);
+                        if (rg < ratio)
+                            ratio = rg;
+                    }
+                    ratio = clampd(ratio, fac_min, fac_max);
+                    if (was_rejected && ratio > 1.0)
+                        ratio = 1.0;
+                    s->h_acc = h_use;
+                    s->err_acc = fmax(1e-2, err);
+                    s->have_acc = 1;
+                    s->last_rejected = 0;
+                    s->naccepted++;
+                    s->h_last = h_use;
+                    s->err_last = err;
+
+                    memcpy(s->xprev, x, (size_t)n * sizeof(double));
+                    tprev = t;
+                    have_prev = 1;
+                    memcpy(x, s->xnew, (size_t)n * sizeof(double));
+                    t = last ? tend : t + h_use;
+                    have_f0 = 0;
+                    have_jac = 0;
+                    fail = FAIL_NONE;
+
+                    /* A step shortened to hit tend must not shrink the natural step
+                     * size: if it was easy, keep the proposal h, and let the proposal
+                     * grow (by at most fac_max) as far as this step's error allows. */
+                    {
+                        double hnew = h_use * ratio;
+                        if (h_use < h && ratio >= 1.0 && !was_rejected && hnew < h) {
+                            double hpred = h_use * ratio_plain;
+                            hnew = hpred > h ? fmin(hpred, fac_max * h) : h;
+                        }
+                        h = fmin(hnew, hmax);
+                    }
+                    continue;
+                } else {
+                    fail = FAIL_ERROR;
+                    ratio = clampd(safety * pow(err, -RB_ERR_EXPONENT), fac_min, 1.0);
+                    if (!s->have_acc)
+                        ratio = fmin(ratio, 0.1); /* first step ever: be decisive */
+                }
+            }
+        }
+
+        /* ---- reject: same (t, x), so f0 and J stay valid ---- */
+        s->nrejected++;
+        s->last_rejected = 1;
+        h = h_use * ratio;
+        if (h < hmin) {
+            *tp = t;
+            s->h = h_use;
+            switch (fail) {
+            case FAIL_RHS:
+                return RB_RHS_FAILED;
+            case FAIL_SINGULAR:
+                return RB_SINGULAR;
+            default:
+                return RB_STEP_TOO_SMALL;
+            }
+        }
+    }
+    *tp = tend;
+    s->h = h;
+    return RB_OK;
+}
