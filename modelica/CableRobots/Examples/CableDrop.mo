@@ -6,10 +6,15 @@ model CableDrop "A load hanging on a vertical cable, released from the unstretch
   parameter Integer nElm = 5 "No. of cable elements";
   parameter Integer stiffnessRule = 1 "1 = paper eq. (8), 2 = series-consistent";
   parameter Types.TranslationalDampingConstant dAxial = 10 "Axial damping constant (Table 3)";
+  parameter Types.RotationalSpringConstant cRot = 1.4652 "Rotational spring constant";
+  parameter Types.RotationalDampingConstant dRot = 0.01 "Rotational damping constant";
+  parameter Types.LinearDensity mSpec = 0.012 "Specific mass of the cable";
+  parameter Types.Length zDrop = 0 "Initial height of the load above the cable's unstretched reach (> 0: the cable starts slack)";
   CableRobots.Components.Fixed top(r = {0, 0, L}) "Suspension point";
-  CableRobots.Cables.ExtensibleCable cable(nElm = nElm, l0 = L, dAxial = dAxial, bB = {0, 0, L},
-    rB_0 = {0, 0, 0}, pP = {0, 0, 0}, stiffnessRule = stiffnessRule) "The cable";
-  CableRobots.Components.Load load(m = mLoad, r_start = {0, 0, 0}) "The load";
+  CableRobots.Cables.ExtensibleCable cable(nElm = nElm, l0 = L, mSpec = mSpec, dAxial = dAxial,
+    cRot = cRot, dRot = dRot, bB = {0, 0, L}, rB_0 = {0, 0, zDrop}, pP = {0, 0, 0},
+    stiffnessRule = stiffnessRule) "The cable, straight at the start";
+  CableRobots.Components.Load load(m = mLoad, r_start = {0, 0, zDrop}) "The load";
   output Types.Position zLoad "Height of the load";
   output Types.Force tension "Cable tension at the load";
 equation
@@ -23,5 +28,7 @@ equation
   annotation(experiment(StopTime = 2, Tolerance = 1e-7, Interval = 0.001),
     Documentation(info = "<html><p>The load falls from the unstretched cable and oscillates axially
 about its static position, where the stretch is m&middot;g&middot;L&middot;(nElm+1)&sup2;/(E&middot;A) under the paper's
-eq. (8) and m&middot;g&middot;L/(E&middot;A) under the series-consistent rule (plus the cable's own weight).</p></html>"));
+eq. (8) and m&middot;g&middot;L/(E&middot;A) under the series-consistent rule (plus the cable's own weight).
+With <code>zDrop</code> &gt; 0 the load starts above the reach of the unstretched cable, which is then slack:
+the load falls freely until the cable becomes taut.</p></html>"));
 end CableDrop;
