@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import ExportError, InputError
+from ..errors import CableRobotsError, ExportError, InputError
 
 RUMOCA_VERSION = "0.9.13"
 
@@ -190,7 +190,7 @@ def flatten(library: Path | str, model: str, modifiers: dict[str, Any] | None = 
             dae = compiled.to_dict("dae")
             flat = compiled.to_dict("flat")
         except rumoca.RumocaError as err:
-            raise ExportError(f"{model}: Modelica front end (rumoca): {_first_line(err)}") from None
+            raise _front_end_error(err, model, isolated, library, texts) from None
         except BaseException as err:  # rumoca panics surface as pyo3 PanicException
             if isinstance(err, (KeyboardInterrupt, SystemExit)):
                 raise
@@ -207,6 +207,30 @@ def flatten(library: Path | str, model: str, modifiers: dict[str, Any] | None = 
         description=flat.get("model_description") or _class_comment(main_text, model) or "",
         source_files=files,
     )
+
+
+def _front_end_error(err: BaseException, model: str, isolated: Path, library: Path,
+                     texts: dict[Path, str]) -> CableRobotsError:
+    """One line for a failed flattening: a syntax error with its ``file:line`` (rumoca's
+    compile error has none; its validator does), an unknown class, or rumoca's reason."""
+    import rumoca
+
+    root = isolated / library.name if library.is_dir() else isolated
+    for copy in sorted(root.rglob("*.mo")) if root.is_dir() else [root]:
+        for diagnostic in rumoca.validate(str(copy)):
+            if getattr(diagnostic, "level", "error") != "error":
+                continue
+            text = str(getattr(diagnostic, "message", ""))
+            at = re.search(r"\[(?:[^\]]*/)?([^/\]]+?):(\d+):\d+\]", text)
+            reason = re.search(r"×\s*(.+)", text)
+            where = f"{at.group(1)}:{at.group(2)}" if at else f"{copy.name}:{diagnostic.line}"
+            return ExportError(f"Modelica syntax error: {reason.group(1).strip() if reason else _first_line(err)} "
+                               f"({where})")
+    short = model.split(".")[-1]
+    declared = re.compile(rf"\b(?:model|block|class|package|connector|record|function)\s+{re.escape(short)}\b")
+    if not any(declared.search(t) for t in texts.values()):
+        return InputError(f"model {model} not found in {library}")
+    return ExportError(f"{model}: Modelica front end (rumoca): {_first_line(err)}")
 
 
 def _first_line(err: BaseException) -> str:
