@@ -22,7 +22,7 @@ import numpy as np
 
 from ..errors import ExportError, UnsupportedConstructError
 from . import blt
-from .expressions import Array, Evaluator, TupleValue, arr, scalars, to_number
+from .expressions import UNSUPPORTED_BUILTINS, Array, Evaluator, TupleValue, arr, scalars, to_number
 from .frontend import FrontEndResult
 
 # FMI roles of scalar variables.
@@ -156,6 +156,21 @@ class Translator:
 
     # -- events are not supported -----------------------------------------------------------
     def _refuse_events(self) -> None:
+        # Name the construct the user wrote (pre(), sample(), when) before its consequences
+        # in the DAE (discrete variables, relations) would be reported instead.
+        flat = self.front.flat
+        for node in _walk(flat.get("equations") or [], flat.get("initial_equations") or []):
+            call = node.get("BuiltinCall")
+            if isinstance(call, dict) and call.get("function") in UNSUPPORTED_BUILTINS:
+                raise UnsupportedConstructError(
+                    f"unsupported Modelica construct: {UNSUPPORTED_BUILTINS[call['function']]} "
+                    f"({self.sources.locate(_span_of(node))})")
+        for clause in flat.get("when_clauses") or []:
+            cond = clause.get("condition")
+            text = (self.sources.text(_span_of(cond)) or "").strip()
+            raise UnsupportedConstructError(
+                f"unsupported Modelica construct: when-clause `when {text}` ({self.sources.locate(_span_of(cond))}); "
+                "the builtin backend has no event handling")
         dae = self.dae
         for eq in dae.get("f_c") or []:
             relation = eq.get("rhs")
@@ -171,6 +186,8 @@ class Translator:
             if items:
                 first = next(iter(items.values())) if isinstance(items, dict) else items[0]
                 name = first.get("name", "") if isinstance(first, dict) else ""
+                if key == "m" and name:
+                    what = f"time-varying {self.types.get(name, 'discrete')} variable"
                 raise UnsupportedConstructError(
                     f"unsupported Modelica construct: {what} ({name}, {self.where(first) if isinstance(first, dict) else '?'}); "
                     "the builtin backend handles continuous-time models only"
@@ -613,6 +630,18 @@ def _residuals(lhs: Any, rhs: Any, origin: str, where: str) -> list:
         else:
             raise ExportError(f"{origin} ({where}): sides of shape {lhs.shape} and {rhs.shape}")
     return [a - b for a, b in zip(scalars(lhs), scalars(rhs))]
+
+
+def _walk(*roots: Any):
+    """Every dict node of nested lists/dicts, depth first."""
+    stack = list(roots)
+    while stack:
+        item = stack.pop()
+        if isinstance(item, dict):
+            yield item
+            stack.extend(v for v in item.values() if isinstance(v, (dict, list)))
+        elif isinstance(item, list):
+            stack.extend(item)
 
 
 def _span_of(node: Any) -> dict | None:
