@@ -323,9 +323,8 @@ class Translator:
             for n, s in zip(_scalar_names(name, dims), scalars(start)):
                 value = to_number(s)
                 if value is None:
-                    raise UnsupportedConstructError(
-                        f"unsupported Modelica construct: input {name} with a parameter-dependent "
-                        f"start value ({self.where(entry)})")
+                    # An FMU input needs a literal start: take the value at the default parameters.
+                    value = self._default_value(s, f"start value of input {n} ({self.where(entry)})")
                 sym = ca.SX.sym(n)
                 syms.append(sym)
                 self.variables.append(ScalarVariable(
@@ -334,6 +333,19 @@ class Translator:
                     min=_num(entry.get("min")), max=_num(entry.get("max"))))
                 self.u_syms.append(sym)
             self.env[name] = np.array(syms, dtype=object).reshape(dims) if dims else arr(syms[0])
+
+    def _default_value(self, expr: Any, what: str) -> float:
+        """A parameter expression evaluated at the parameters' default values."""
+        cp = _vec(self.cp_syms)
+        e = ca.SX(expr)
+        if cp.numel():
+            e = ca.substitute(e, cp, _vec(self.cp_exprs))  # calculated parameters are expressions in p
+        p = _vec(self.p_syms)
+        inputs = [p] if p.numel() else []
+        if ca.depends_on(e, ca.vertcat(self.t, _vec(self.x_syms), _vec(self.z_syms), _vec(self.u_syms))):
+            raise UnsupportedConstructError(f"unsupported Modelica construct: a time-varying {what}")
+        values = [[v.start for v in self.variables if v.role == PARAMETER]] if inputs else []
+        return float(ca.Function("default_value", inputs, [e])(*values))
 
     def _check_state_types(self, states) -> None:
         for name, entry, _ in states:
