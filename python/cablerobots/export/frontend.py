@@ -96,6 +96,7 @@ class FrontEndResult:
     experiment: Experiment
     description: str
     source_files: list[Path]
+    class_text: str = ""  # source of the model's own class (for bindings rumoca folded)
 
 
 def _library_files(library: Path) -> tuple[Path, list[Path]]:
@@ -206,6 +207,7 @@ def flatten(library: Path | str, model: str, modifiers: dict[str, Any] | None = 
         experiment=_experiment(main_text),
         description=flat.get("model_description") or _class_comment(main_text, model) or "",
         source_files=files,
+        class_text=main_text,
     )
 
 

@@ -233,6 +233,8 @@ class Translator:
         try:
             dims = _dims(entry)
             value = self._binding_eval.eval(entry["start"]) if entry.get("start") is not None else arr(0.0)
+            if not dims and to_number(value[()]) is not None:
+                value = self._unfolded_binding(name, value)
             value = _broadcast(value, dims, name, self.where(entry))
         finally:
             self._resolving.discard(name)
@@ -273,6 +275,34 @@ class Translator:
             self.param_value[name] = value
             self.env[name] = np.array(syms, dtype=object).reshape(dims) if dims else arr(syms[0])
         return self.param_value[name]
+
+    def _unfolded_binding(self, name: str, folded: Array) -> Array:
+        """The binding of a top-level Real parameter as written, where rumoca folded it.
+
+        rumoca 0.9.13 evaluates ``parameter Real b = 3*a + 1`` to ``7`` when ``a`` has a
+        literal value, so ``b`` would not follow a new ``a``. The declaration in the model's
+        own class is re-read; simple arithmetic of names, numbers and elementary functions
+        is evaluated symbolically, anything else keeps rumoca's value."""
+        if "." in name or self.types.get(name, "Real") != "Real" or not self.front.class_text:
+            return folded
+        m = re.search(rf"\bparameter\s+Real\b[^;]*?\b{re.escape(name)}\s*"
+                      r"(?:\((?:[^()]|\([^()]*\))*\))?\s*=\s*([^;\"]+?)\s*(?:\"[^\"]*\"\s*)?;",
+                      self.front.class_text)
+        if not m:
+            return folded
+        try:
+            value = _eval_source_expression(m.group(1), self._binding_lookup)
+        except (SyntaxError, ValueError, KeyError, TypeError):
+            return folded
+        number = to_number(value[()]) if value.ndim == 0 else None
+        if value.ndim != 0 or (number is not None and number != to_number(folded[()])):
+            return folded  # not what rumoca computed: trust rumoca
+        if number is None:
+            check = ca.Function("check", [_vec(self.p_syms)], [ca.SX(value[()])])
+            start = [v.start for v in self.variables if v.role == PARAMETER]
+            if not np.isclose(float(check(start)), to_number(folded[()]), rtol=1e-12, atol=0):
+                return folded
+        return value
 
     # -- states, algebraics, inputs --------------------------------------------------------
     def _declare_unknowns(self) -> None:
@@ -642,6 +672,47 @@ def _residuals(lhs: Any, rhs: Any, origin: str, where: str) -> list:
         else:
             raise ExportError(f"{origin} ({where}): sides of shape {lhs.shape} and {rhs.shape}")
     return [a - b for a, b in zip(scalars(lhs), scalars(rhs))]
+
+
+_SOURCE_FUNCTIONS = {"sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh",
+                     "exp", "log", "log10", "abs", "atan2"}
+
+
+def _eval_source_expression(text: str, lookup) -> Array:
+    """Evaluate a Modelica arithmetic expression given as source text (names, numbers,
+    + - * / ^, elementary functions); raises ValueError for anything else."""
+    import ast
+
+    from .expressions import SCALAR_FUNCTIONS, _div, _elementwise, _modelica_mul, _pow
+
+    tree = ast.parse(text.replace("^", "**").strip(), mode="eval")
+
+    def ev(node) -> Array:
+        if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) \
+                and not isinstance(node.value, bool):
+            return arr(float(node.value))
+        if isinstance(node, ast.Name):
+            value = lookup(node.id)
+            if value is None:
+                raise ValueError(node.id)
+            return arr(value)
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
+            value = ev(node.operand)
+            return _elementwise(lambda a: -a, value) if isinstance(node.op, ast.USub) else value
+        if isinstance(node, ast.BinOp):
+            a, b = ev(node.left), ev(node.right)
+            ops = {ast.Add: lambda x, y: x + y, ast.Sub: lambda x, y: x - y, ast.Div: _div, ast.Pow: _pow}
+            if isinstance(node.op, ast.Mult):
+                return _modelica_mul(a, b)
+            if type(node.op) in ops:
+                return _elementwise(ops[type(node.op)], a, b)
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in _SOURCE_FUNCTIONS \
+                and not node.keywords:
+            fn = SCALAR_FUNCTIONS[node.func.id.capitalize() if node.func.id != "log10" else "Log10"]
+            return _elementwise(fn, *[ev(a) for a in node.args])
+        raise ValueError(ast.dump(node))
+
+    return ev(tree.body)
 
 
 def _walk(*roots: Any):
