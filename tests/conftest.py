@@ -8,8 +8,8 @@ simulations are cached too; tests of the same model share them.
 from __future__ import annotations
 
 import shutil
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 import pytest
@@ -18,8 +18,8 @@ MODELS_DIR = Path(__file__).parent / "models"
 
 # Simulation settings of the construct tests: ME with fmpy's CVode, CS with the FMU's own
 # Rosenbrock integrator.
-ME_OPTIONS = dict(relative_tolerance=1e-9, output_interval=0.01)
-CS_OPTIONS = dict(relative_tolerance=1e-8, output_interval=0.01)
+ME_OPTIONS = {"relative_tolerance": 1e-9, "output_interval": 0.01}
+CS_OPTIONS = {"relative_tolerance": 1e-8, "output_interval": 0.01}
 
 
 def _freeze(value):

@@ -9,14 +9,13 @@ CS must match ME to 1e-4 relative (a requirement of the project).
 from __future__ import annotations
 
 import shutil
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 import pytest
-from scipy.linalg import expm
-
 from conftest import MODELS_DIR, assert_close
+from scipy.linalg import expm
 
 ME_RTOL = 1e-6
 CS_RTOL = 1e-4
@@ -241,7 +240,7 @@ def test_robertson_stiff_kinetics_in_co_simulation(models):
     """Robertson's problem has no closed form: its invariant y1 + y2 + y3 = 1 is exact, and
     the trajectory is checked against scipy's Radau at rtol 1e-12."""
     t_end = 40.0
-    options = dict(stop_time=t_end, output_interval=0.4, outputs=["y1", "y2", "y3", "total"])
+    options = {"stop_time": t_end, "output_interval": 0.4, "outputs": ["y1", "y2", "y3", "total"]}
     me = models.simulate("Robertson", None, "me", **options)
     cs = models.simulate("Robertson", None, "cs", **options)
     reference = _robertson_reference(me["time"].to_numpy())
@@ -263,7 +262,7 @@ def test_export_isolates_the_model_file_from_broken_siblings(tmp_path):
     (tmp_path / "Broken.mo").write_text("model Broken\n  Real x\nequation\n  der(x) = ;\nend Broken;\n")
     (tmp_path / "StartLiteralClash.mo").write_text("model StartLiteral\n  Real y = 1;\nend StartLiteral;\n")
     fmu = export_fmu(tmp_path / "StartLiteral.mo", "StartLiteral", tmp_path / "out", backend="builtin")
-    result = simulate(fmu, "me", stop_time=1.0, outputs=["x"], **{"relative_tolerance": 1e-9})
+    result = simulate(fmu, "me", stop_time=1.0, outputs=["x"], relative_tolerance=1e-9)
     assert_close(result["x"], 2 * np.exp(-1.5 * result["time"]), ME_RTOL, "StartLiteral next to siblings")
 
 

@@ -8,7 +8,6 @@ import ctypes
 
 import numpy as np
 import pytest
-
 from conftest import assert_close
 
 REPRESENTATIVE = [("Interface", None), ("RCLadder", "RCLadder.Ladder"), ("ScalarFunctions", "ScalarFunctions.Test"),

@@ -7,10 +7,8 @@ import shutil
 from pathlib import Path
 
 import pytest
-
 from cablerobots.errors import BackendUnavailableError
 from cablerobots.export import openmodelica, resolve_backend
-
 from conftest import MODELS_DIR
 
 HAS_OMC = openmodelica.available()
@@ -51,7 +49,7 @@ def test_cli_openmodelica_backend_without_omc_fails_with_one_line(tmp_path):
     result = subprocess.run([sys.executable, "-m", "cablerobots.cli", "export", "--library",
                              str(MODELS_DIR / "StartLiteral.mo"), "--model", "StartLiteral", "--out",
                              str(tmp_path / "out"), "--backend", "openmodelica"],
-                            capture_output=True, text=True, timeout=120)
+                            capture_output=True, text=True, timeout=120, check=False)
     assert result.returncode == 1
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: backend openmodelica needs omc"), result.stderr
@@ -65,7 +63,6 @@ def test_auto_backend_picks_builtin_without_omc():
 @pytest.mark.skipif(not HAS_OMC, reason="omc not installed")
 def test_openmodelica_export_simulates_like_the_closed_form(tmp_path):
     import numpy as np
-
     from cablerobots.export import export_fmu
     from cablerobots.fmu import simulate
 

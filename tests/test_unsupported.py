@@ -8,7 +8,6 @@ import subprocess
 import sys
 
 import pytest
-
 from cablerobots.errors import ExportError, InputError, UnsupportedConstructError
 
 # name -> (source, error class, words the message must name, line of the construct)
@@ -181,12 +180,12 @@ def test_library_file_that_is_not_modelica_is_an_input_error(tmp_path):
 
 def _cli(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "cablerobots.cli", *args], capture_output=True, text=True,
-                          timeout=120)
+                          timeout=120, check=False)
 
 
 @pytest.mark.parametrize("name", ["Event", "SyntaxError", "NonlinearLoop"])
 def test_cli_export_of_unsupported_model_fails_with_one_line_and_no_fmu(tmp_path, name):
-    source, _, words, line = CASES[name]
+    source, _, _, line = CASES[name]
     library = tmp_path / f"{name}.mo"
     library.write_text(source)
     out = tmp_path / "out"
