@@ -115,6 +115,8 @@ class Translator:
         self.x_base: dict[str, tuple[int, list[int]]] = {}  # state base -> (first index, dims)
         self.xd_env: dict[str, Array] = {}
         self.state_start_nodes: list[tuple[dict, str]] = []
+        self._der_vectors: tuple | None = None  # (x, der(x), z and u, state name -> der symbol)
+        self._cp_vectors: tuple | None = None  # (calculated parameter symbols, their expressions)
 
     # -- errors ----------------------------------------------------------------------------
     def where(self, entry: dict) -> str:
@@ -366,10 +368,12 @@ class Translator:
 
     def _default_value(self, expr: Any, what: str) -> float:
         """A parameter expression evaluated at the parameters' default values."""
-        cp = _vec(self.cp_syms)
+        if self._cp_vectors is None:
+            self._cp_vectors = (_vec(self.cp_syms), _vec(self.cp_exprs))
+        cp, cp_exprs = self._cp_vectors
         e = ca.SX(expr)
         if cp.numel():
-            e = ca.substitute(e, cp, _vec(self.cp_exprs))  # calculated parameters are expressions in p
+            e = ca.substitute(e, cp, cp_exprs)  # calculated parameters are expressions in p
         p = _vec(self.p_syms)
         inputs = [p] if p.numel() else []
         if ca.depends_on(e, ca.vertcat(self.t, _vec(self.x_syms), _vec(self.z_syms), _vec(self.u_syms))):
@@ -407,14 +411,18 @@ class Translator:
     # -- equations -------------------------------------------------------------------------
     def _der(self, value: Array, node: Any) -> Array:
         """der() of an expression of states, parameters and time (chain rule)."""
-        x = _vec(self.x_syms)
-        xd = _vec(self.xd_syms)
-        z = _vec(self.z_syms + self.u_syms)
+        if self._der_vectors is None:
+            self._der_vectors = (_vec(self.x_syms), _vec(self.xd_syms), _vec(self.z_syms + self.u_syms),
+                                 {x.name(): xd for x, xd in zip(self.x_syms, self.xd_syms)})
+        x, xd, z, derivative_of = self._der_vectors
         out = np.empty(value.shape, dtype=object)
         for idx in np.ndindex(value.shape):
             e = value[idx]
             if to_number(e) is not None:
                 out[idx] = 0.0
+                continue
+            if isinstance(e, ca.SX) and e.is_symbolic() and e.name() in derivative_of:
+                out[idx] = derivative_of[e.name()]  # der(state): the common case
                 continue
             if z.numel() and ca.depends_on(e, z):
                 raise UnsupportedConstructError(
@@ -607,7 +615,7 @@ def _base_types(flat: dict) -> dict[str, str]:
 def _vec(items: list) -> ca.SX:
     if not items:
         return ca.SX(0, 1)
-    return ca.vertcat(*[ca.SX(i) for i in items])
+    return ca.SX(ca.vertcat(*items))
 
 
 def _num(node: Any) -> float | None:
