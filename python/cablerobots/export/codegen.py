@@ -12,6 +12,7 @@ from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 import casadi as ca
+import numpy as np
 
 from .. import __version__
 from .frontend import RUMOCA_VERSION, Experiment
@@ -42,45 +43,98 @@ def ordered_variables(model: OdeModel) -> list[ScalarVariable]:
     return sorted(model.variables, key=lambda v: (group(v), v.index))
 
 
-def model_functions(model: OdeModel) -> list[ca.Function]:
-    """The CasADi functions the wrapper calls (see fmu_wrapper.c)."""
+@dataclass
+class JacobianColoring:
+    """Column groups of d(xdot)/dx that share no row: one directional derivative each."""
+
+    colind: list[int]
+    row: list[int]
+    color: list[int]
+    n_colors: int
+
+
+def color_columns(sparsity: ca.Sparsity) -> JacobianColoring:
+    """Greedy distance-2 column colouring (columns with a common row get different colours)."""
+    ncol = sparsity.size2()
+    colind = [int(i) for i in sparsity.colind()]
+    row = [int(i) for i in sparsity.row()]
+    rows_of = [row[colind[j]:colind[j + 1]] for j in range(ncol)]
+    cols_of_row: dict[int, list[int]] = {}
+    for j, rows in enumerate(rows_of):
+        for i in rows:
+            cols_of_row.setdefault(i, []).append(j)
+    color = [-1] * ncol
+    for j in sorted(range(ncol), key=lambda c: -len(rows_of[c])):
+        taken = {color[k] for i in rows_of[j] for k in cols_of_row[i] if color[k] >= 0}
+        c = 0
+        while c in taken:
+            c += 1
+        color[j] = c
+    return JacobianColoring(colind, row, color, max(color, default=-1) + 1)
+
+
+def model_functions(model: OdeModel) -> tuple[list[ca.Function], JacobianColoring]:
+    """The CasADi functions the wrapper calls (see fmu_wrapper.c).
+
+    The Jacobian and the directional derivatives are built in MX on top of the SX right-hand
+    side: one forward sweep of the SX function per colour of the Jacobian, in a loop, instead
+    of a symbolic Jacobian whose C code would be several times the size of the model."""
     t, x, u, p, cp, xs = model.t, model.x, model.u, model.p, model.cp, model.xs
-    dx = ca.SX.sym("dx", x.shape[0])
-    du = ca.SX.sym("du", u.shape[0])
-    outputs = ca.vertcat(model.xdot, model.z)
-    if x.shape[0] + u.shape[0]:
-        seeds = ca.jtimes(outputs, ca.vertcat(x, u), ca.vertcat(dx, du))
-    else:
-        seeds = ca.SX.zeros(outputs.shape)
-    nx = x.shape[0]
-    jac = ca.jacobian(model.xdot, x) if nx else ca.SX(0, 0)
-    dfdt = ca.jacobian(model.xdot, t) if nx else ca.SX(0, 1)
-    checks = ca.vertcat(*[a.condition for a in model.assertions]) if model.assertions else ca.SX(0, 1)
+    nx, nu = x.shape[0], u.shape[0]
     dense = ca.densify
-    return [
+    outputs = sorted(v.index for v in model.variables if v.role == OUTPUT)
+    y = ca.vertcat(*[model.z[i] for i in outputs]) if outputs else ca.SX(0, 1)
+    rhs = ca.Function("cr_rhs", [t, x, u, p, cp], [dense(model.xdot)])
+    rhs_y = ca.Function("cr_rhs_outputs", [t, x, u, p, cp], [dense(model.xdot), dense(y)])
+    mt, mx, mu, mp, mcp = (ca.MX.sym(n, s.shape[0]) for n, s in
+                           (("t", t), ("x", x), ("u", u), ("p", p), ("cp", cp)))
+    args = [mt, mx, mu, mp, mcp]
+    # Jacobian columns by colour, plus one column for d(xdot)/dt.
+    sparsity = ca.jacobian_sparsity(model.xdot, x) if nx else ca.Sparsity(0, 0)
+    coloring = color_columns(sparsity)
+    ncol = coloring.n_colors + 1
+    seed_x = np.zeros((nx, ncol))
+    for j, c in enumerate(coloring.color):
+        seed_x[j, c] = 1.0
+    seed_t = np.zeros((1, ncol))
+    seed_t[0, -1] = 1.0
+    forward = rhs.forward(1)
+    sweep = forward.map(ncol, "serial")
+    xdot = rhs(*args)
+    compressed = sweep(*args, xdot, ca.DM(seed_t), ca.DM(seed_x), ca.DM.zeros(nu, ncol),
+                       ca.DM.zeros(p.shape[0], ncol), ca.DM.zeros(cp.shape[0], ncol))
+    jac = ca.Function("cr_jac", args, [dense(compressed)])
+    # Directional derivatives of (xdot, outputs) along (dx, du).
+    mdx, mdu = ca.MX.sym("dx", nx), ca.MX.sym("du", nu)
+    nominal = rhs_y(*args)
+    seeds = rhs_y.forward(1)(*args, *nominal, ca.MX.zeros(1), mdx, mdu, ca.MX.zeros(p.shape[0]),
+                             ca.MX.zeros(cp.shape[0]))
+    direction = ca.Function("cr_dir", [*args, mdx, mdu], [dense(seeds[0]), dense(seeds[1])])
+    checks = ca.vertcat(*[a.condition for a in model.assertions]) if model.assertions else ca.SX(0, 1)
+    functions = [
         ca.Function("cr_calc", [p], [dense(model.calc)]),
         ca.Function("cr_start", [p, cp], [dense(model.start)]),
         ca.Function("cr_init", [t, u, p, cp, xs], [dense(model.init)]),
-        ca.Function("cr_rhs", [t, x, u, p, cp], [dense(model.xdot)]),
+        rhs,
         ca.Function("cr_ode", [t, x, u, p, cp], [dense(model.xdot), dense(model.z)]),
-        ca.Function("cr_jac", [t, x, u, p, cp], [jac, dense(dfdt)]),
-        ca.Function("cr_dir", [t, x, u, p, cp, dx, du], [dense(seeds[:nx]), dense(seeds[nx:])]),
+        jac,
+        direction,
         ca.Function("cr_check", [t, x, u, p, cp], [dense(checks)]),
     ]
+    return functions, coloring
 
 
 def generate(model: OdeModel, model_identifier: str, experiment: Experiment, directory: Path,
              guid: str, fmi_type: str = "me_cs") -> GeneratedSources:
     """Write model_funcs.c/.h, model_data.h and modelDescription.xml into ``directory``."""
     directory.mkdir(parents=True, exist_ok=True)
-    functions = model_functions(model)
+    functions, coloring = model_functions(model)
     generator = ca.CodeGenerator("model_funcs.c", {"with_header": True, "casadi_real": "double"})
     for f in functions:
         generator.add(f)
     generator.generate(str(directory) + "/")
     variables = ordered_variables(model)
-    jac_nnz = functions[5].sparsity_out(0).nnz()
-    (directory / "model_data.h").write_text(_model_data(model, variables, model_identifier, guid, jac_nnz))
+    (directory / "model_data.h").write_text(_model_data(model, variables, model_identifier, guid, coloring))
     description = directory / "modelDescription.xml"
     description.write_text(_model_description(model, variables, model_identifier, guid, experiment, fmi_type))
     c_file = directory / "model_funcs.c"
@@ -107,7 +161,7 @@ def _c_array(ctype: str, name: str, items: list[str]) -> str:
 
 
 def _model_data(model: OdeModel, variables: list[ScalarVariable], identifier: str, guid: str,
-                jac_nnz: int) -> str:
+                coloring: JacobianColoring) -> str:
     counts = {role: 0 for role in LAYOUT}
     for v in variables:
         counts["z" if v.role in (ALGEBRAIC, OUTPUT) else v.role] += 1
@@ -137,7 +191,9 @@ def _model_data(model: OdeModel, variables: list[ScalarVariable], identifier: st
         f"#define NCP {counts[CALCULATED]}",
         f"#define NC {counts[CONSTANT]}",
         f"#define N_ASSERT {len(model.assertions)}",
-        f"#define JAC_NNZ {jac_nnz}",
+        f"#define JAC_NNZ {len(coloring.row)}",
+        f"#define JAC_NCOLORS {coloring.n_colors}",
+        f"#define NY {sum(1 for v in variables if v.role == OUTPUT)}",
         f"#define SET_NONE {SET_NONE}",
         f"#define SET_PARAMETER {SET_PARAMETER}",
         f"#define SET_INPUT {SET_INPUT}",
@@ -149,12 +205,26 @@ def _model_data(model: OdeModel, variables: list[ScalarVariable], identifier: st
         _c_array("double", "STATE_NOMINAL", [_c_double(abs(v.nominal) if v.nominal else 1.0) for v in states]),
         _c_array("char* const", "ASSERT_MESSAGE",
                  [_c_string(f"{a.message} ({a.where})") for a in model.assertions]),
+        _c_array("int", "JAC_COLIND", [str(i) for i in coloring.colind]),
+        _c_array("int", "JAC_ROW", [str(i) for i in coloring.row]),
+        _c_array("int", "JAC_COLOR", [str(i) for i in coloring.color]),
+        _c_array("int", "Z_OUTPUT_INDEX", _output_positions(variables)),
         _c_array("char", "ASSERT_IS_ERROR", ["1" if a.level == "error" else "0" for a in model.assertions]),
         _c_array("char", "ASSERT_PARAMETERS_ONLY", ["1" if a.parameters_only else "0" for a in model.assertions]),
         "#endif",
         "",
     ]
     return "\n".join(lines)
+
+
+def _output_positions(variables: list[ScalarVariable]) -> list[str]:
+    """For every z: its position among the outputs (directional derivatives), or -1."""
+    out, k = [], 0
+    for v in variables:
+        if v.role in (ALGEBRAIC, OUTPUT):
+            out.append(str(k) if v.role == OUTPUT else "-1")
+            k += v.role == OUTPUT
+    return out
 
 
 def _attr(name: str, value) -> str:

@@ -7,8 +7,9 @@
  *   cr_init (t, u, p, cp, xs) -> x0        solved initialisation problem
  *   cr_rhs  (t, x, u, p, cp) -> xdot       state derivatives
  *   cr_ode  (t, x, u, p, cp) -> xdot, z    derivatives and every algebraic variable
- *   cr_jac  (t, x, u, p, cp) -> dxdot/dx (sparse), dxdot/dt
- *   cr_dir  (t, x, u, p, cp, dx, du) -> dxdot, dz    forward directional derivative
+ *   cr_jac  (t, x, u, p, cp) -> [dxdot/dx compressed by column colour | dxdot/dt]
+ *   cr_dir  (t, x, u, p, cp, dx, du) -> dxdot, dy    forward directional derivative of the
+ *                                         derivatives and the outputs y
  *   cr_check(t, x, u, p, cp) -> ok[]       assert conditions (1 = holds)
  * model_data.h (generated) gives the sizes and tables. All Real, Integer and Boolean
  * variables live in one double array R; a value reference is an index into R:
@@ -61,7 +62,7 @@ typedef struct {
     /* Co-Simulation */
     rb_solver *rb;
     double atol[DIM(NX)];
-    double jac_nz[DIM(JAC_NNZ)];
+    double jac_c[DIM(NX * (JAC_NCOLORS + 1))]; /* compressed Jacobian, then df/dt */
     double tolerance;
     int tolerance_defined;
     /* first-order input derivatives (fmi2SetRealInputDerivatives): during a step the
@@ -490,11 +491,16 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
                                         const fmi2ValueReference vKnown_ref[], size_t nKnown,
                                         const fmi2Real dvKnown[], fmi2Real dvUnknown[]) {
     Model *m = (Model *)c;
-    double dx[DIM(NX)], du[DIM(NU)], dxd[DIM(NX)], dz[DIM(NZ)];
+    double dx[DIM(NX)], du[DIM(NU)], dxd[DIM(NX)], dy[DIM(NY)];
     const double *in[7];
     double *out[2];
     size_t i;
     if (!m) return fmi2Error;
+    for (i = 0; i < nUnknown; i++) {
+        fmi2ValueReference r = vUnknown_ref[i];
+        if (r >= OFF_Z && r < OFF_Z + NZ && Z_OUTPUT_INDEX[r - OFF_Z] < 0)
+            return fail(m, "%s", "directional derivatives are available for derivatives and outputs only");
+    }
     memset(dx, 0, sizeof dx);
     memset(du, 0, sizeof du);
     for (i = 0; i < nKnown; i++) {
@@ -511,12 +517,12 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
     in[5] = dx;
     in[6] = du;
     out[0] = dxd;
-    out[1] = dz;
+    out[1] = dy;
     if (call(m, cr_dir, 7, in, 2, out)) return fail(m, "%s", "directional derivative failed");
     for (i = 0; i < nUnknown; i++) {
         fmi2ValueReference r = vUnknown_ref[i];
         if (r >= OFF_XD && r < OFF_XD + NX) dvUnknown[i] = dxd[r - OFF_XD];
-        else if (r >= OFF_Z && r < OFF_Z + NZ) dvUnknown[i] = dz[r - OFF_Z];
+        else if (r >= OFF_Z && r < OFF_Z + NZ) dvUnknown[i] = dy[Z_OUTPUT_INDEX[r - OFF_Z]];
         else if (r < OFF_X + NX) {
             /* a state as unknown: its derivative with respect to the knowns is the seed */
             dvUnknown[i] = dx[r - OFF_X];
@@ -635,31 +641,25 @@ static int rb_rhs_cb(void *ctx, double t, const double *x, double *f) {
 static int rb_jac_cb(void *ctx, double t, const double *x, double *J, double *dfdt) {
     Model *m = (Model *)ctx;
     const double *in[5] = {&t, x, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCP)};
-    double *out[2] = {m->jac_nz, dfdt};
-    const casadi_int *sp = cr_jac_sparsity_out(0);
-    const casadi_int ncol = sp[1];
-    const casadi_int *colind = sp + 2, *row = sp + 2 + ncol + 1;
-    casadi_int j, k;
+    double *out[1] = {m->jac_c};
+    int j, k;
     inputs_at(m, t);
-    if (call(m, cr_jac, 5, in, 2, out)) return 1;
+    if (call(m, cr_jac, 5, in, 1, out)) return 1;
+    memcpy(dfdt, m->jac_c + NX * JAC_NCOLORS, sizeof(double) * NX);
     if (NU > 0 && has_input_derivatives(m)) {
         /* moving inputs: d f/dt also has (d f/d u) du */
-        double dx[DIM(NX)], dxd[DIM(NX)], dz[DIM(NZ)];
+        double dx[DIM(NX)], dxd[DIM(NX)], dy[DIM(NY)];
         const double *in_d[7] = {&t, x, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCP), dx, m->du};
-        double *out_d[2] = {dxd, dz};
+        double *out_d[2] = {dxd, dy};
         memset(dx, 0, sizeof dx);
         if (call(m, cr_dir, 7, in_d, 2, out_d)) return 1;
         for (j = 0; j < NX; j++) dfdt[j] += dxd[j];
     }
-    /* CasADi writes a dense pattern in compact form {nrow, ncol, 1} (no colind/row):
-     * the nonzeros are then the whole matrix, column-major like J. */
-    if (sp[2] == 1) {
-        memcpy(J, m->jac_nz, sizeof(double) * NX * NX);
-        return 0;
-    }
+    /* Column j of the Jacobian was computed in the directional derivative of its colour. */
     memset(J, 0, sizeof(double) * NX * NX);
-    for (j = 0; j < ncol; j++)
-        for (k = colind[j]; k < colind[j + 1]; k++) J[row[k] + j * NX] = m->jac_nz[k];
+    for (j = 0; j < NX; j++)
+        for (k = JAC_COLIND[j]; k < JAC_COLIND[j + 1]; k++)
+            J[JAC_ROW[k] + j * NX] = m->jac_c[JAC_ROW[k] + JAC_COLOR[j] * NX];
     return 0;
 }
 
