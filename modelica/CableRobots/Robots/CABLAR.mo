@@ -1,0 +1,64 @@
+within CableRobots.Robots;
+model CABLAR "Planar 8-cable robot CABLAR (Tables 1 and 2 of the paper) driven by commanded cable lengths"
+  import CableRobots.Types;
+  parameter Integer nElm = 5 "No. of elements per cable" annotation(Dialog(group = "Cables"));
+  parameter Integer stiffnessRule = 1 "1 = paper eq. (8), 2 = series-consistent" annotation(Dialog(group = "Cables"),
+    choices(choice = 1 "paper, eq. (8)", choice = 2 "series-consistent"));
+  parameter Types.LinearDensity mSpec = 0.012 "Specific mass of the cable" annotation(Dialog(group = "Cables"));
+  parameter Types.Length diam = 0.005 "Cable diameter" annotation(Dialog(group = "Cables"));
+  parameter Types.ModulusOfElasticity E = 125e9 "Young's modulus" annotation(Dialog(group = "Cables"));
+  parameter Types.TranslationalDampingConstant dAxial = 10 "Axial damping constant (Table 3)" annotation(Dialog(group = "Cables"));
+  parameter Types.RotationalSpringConstant cRot = 1.4652 "Rotational spring constant (identified in the sag test)" annotation(Dialog(group = "Cables"));
+  parameter Types.RotationalDampingConstant dRot = 0.01 "Rotational damping constant" annotation(Dialog(group = "Cables"));
+  parameter Types.Position bB[8, 3] = [
+    0.4, -5.0791, 0.5335; 0.4, -5.1289, 0.5269; 0.4, -5.0992, 4.7472; 0.4, -5.1114, 4.7549;
+    0.4, 5.0873, 0.5142; 0.4, 5.1144, 0.5314; 0.4, 5.1136, 4.7678; 0.4, 5.1240, 4.7688]
+    "Pulley fixed coordinates (Table 1)" annotation(Dialog(group = "Geometry"));
+  parameter Types.Position pP[8, 3] = [
+    0.0420, -0.4530, 0.2350; -0.0420, -0.4530, 0.2350; 0.1375, -0.4530, -0.2350; -0.1375, -0.4530, -0.2350;
+    0.0420, 0.4530, 0.2350; -0.0420, 0.4530, 0.2350; 0.1375, 0.4530, -0.2350; -0.1375, 0.4530, -0.2350]
+    "Cable-to-platform points, platform frame (Table 2)" annotation(Dialog(group = "Geometry"));
+  parameter Types.Position rB_0[3] = {0.4, -2.5, 1.36} "Initial platform position (Table 4 P1 in the pulley plane x = 0.4)" annotation(Dialog(group = "Geometry"));
+  parameter Types.Mass mPlatform = 15 "Platform mass (the paper gives none)" annotation(Dialog(group = "Platform"));
+  parameter Types.Inertia IPlatform[3, 3] = [1.302, 0, 0; 0, 0.371, 0; 0, 0, 1.121] "Platform inertia (solid box 0.275 x 0.906 x 0.47 m)" annotation(Dialog(group = "Platform"));
+  final parameter Types.Length l0[8] = {sqrt((bB[i, :] - rB_0 - pP[i, :])*(bB[i, :] - rB_0 - pP[i, :])) for i in 1:8}
+    "Initial cable lengths: the distances from the pulleys to the attachment points at the start";
+  input Types.Length lCmd[8](start = l0) "Commanded (unstretched) cable lengths from the winches";
+  CableRobots.Components.Fixed pulley[8](r = bB) "Pulley exits";
+  CableRobots.Cables.ExtensibleCable cable[8](
+    each nElm = nElm, l0 = l0, each mSpec = mSpec, each diam = diam, each E = E, each dAxial = dAxial,
+    each cRot = cRot, each dRot = dRot, each rB_0 = rB_0, bB = bB, pP = pP,
+    each stiffnessRule = stiffnessRule) "The eight cables";
+  CableRobots.Platforms.RigidPlatform platform(n = 8, pP = pP, m = mPlatform, I = IPlatform, r_start = rB_0) "The platform";
+  output Types.Position r[3] "Platform position";
+  output Types.AngleDeg rpy[3] "Platform roll, pitch, yaw";
+  output Types.Length l[8] "Cable lengths";
+  output Types.TranslationalSpringConstant k[8] "Cable stiffnesses E*A/l";
+  output Types.Mass m[8] "Cable masses";
+  output Types.Force T[8] "Cable tensions at the platform";
+equation
+  for i in 1:8 loop
+    cable[i].deltaCable = lCmd[i] - l0[i];
+    connect(pulley[i].frame, cable[i].frame_a);
+    connect(pulley[i].v, cable[i].va);
+    connect(cable[i].frame_b, platform.frame[i]);
+    connect(platform.vP[i], cable[i].vb);
+    l[i] = cable[i].l;
+    k[i] = cable[i].k;
+    m[i] = cable[i].m;
+    T[i] = cable[i].T;
+  end for;
+  r = platform.r;
+  rpy = platform.rpy;
+  annotation(Documentation(info = "<html>
+<p>CABLAR: eight <a href=\"modelica://CableRobots.Cables.ExtensibleCable\">extensible cables</a> from the pulley
+exits bB<sub>i</sub> (Table 1) to the attachment points pP<sub>i</sub> (Table 2) of a
+<a href=\"modelica://CableRobots.Platforms.RigidPlatform\">rigid platform</a>. Each winch sets the unstretched cable
+length: the input <code>lCmd[i]</code> (m) gives deltaCable = lCmd - l0. The cables start straight and unstretched
+at the distances l0 from the pulleys to the attachment points of the initial pose.</p>
+<p>Geometry: every pulley lies in the plane x = 0.4 m while the paper's trajectory (Table 4) lists x = 0; at x = 0 all
+cables would pull in +x and no positive tensions could balance the platform. The platform's nominal plane is therefore
+the pulley plane: its x is 0.4 + x<sub>Table 4</sub>. Table 4 repeats points (P2 = P5, P4 = P7). The paper gives no
+platform mass: 15 kg and a box inertia are assumed.</p>
+<p>nElm and stiffnessRule are chosen at export (e.g. <code>cablerobots cablar --nelm 5 --stiffness series</code>).</p></html>"));
+end CABLAR;
