@@ -9,7 +9,7 @@ from __future__ import annotations
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -155,11 +155,12 @@ def simulate(
     outputs: Sequence[str] | None = None,
     output_interval: float | None = None,
     relative_tolerance: float | None = None,
+    progress: Callable[[float], None] | None = None,
 ) -> pd.DataFrame:
     """Simulate ``fmu`` in ``mode`` 'me' or 'cs'; returns the recorded variables.
 
     ``outputs`` defaults to the FMU's outputs; ``inputs`` is a structured array as made by
-    :func:`input_signal`.
+    :func:`input_signal`; ``progress`` is called with the simulation time at every output.
     """
     from fmpy import simulate_fmu
 
@@ -188,6 +189,7 @@ def simulate(
                 output_interval=output_interval,
                 relative_tolerance=relative_tolerance,
                 set_input_derivatives=interpolate,
+                step_finished=None if progress is None else (lambda time, recorder: progress(time) or True),
                 logger=log,
                 validate=False,
             )

@@ -7,7 +7,8 @@ import argparse
 
 def add_commands(sub: argparse._SubParsersAction) -> None:
     """Add every available study's sub-command to the parser."""
-    from . import demo, sag
+    from . import cablar, demo, sag
 
     sag.add_command(sub)
+    cablar.add_command(sub)
     demo.add_command(sub)

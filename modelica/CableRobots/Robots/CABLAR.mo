@@ -19,17 +19,20 @@ model CABLAR "Planar 8-cable robot CABLAR (Tables 1 and 2 of the paper) driven b
     0.0420, 0.4530, 0.2350; -0.0420, 0.4530, 0.2350; 0.1375, 0.4530, -0.2350; -0.1375, 0.4530, -0.2350]
     "Cable-to-platform points, platform frame (Table 2)" annotation(Dialog(group = "Geometry"));
   parameter Types.Position rB_0[3] = {0.4, -2.5, 1.36} "Initial platform position (Table 4 P1 in the pulley plane x = 0.4)" annotation(Dialog(group = "Geometry"));
+  parameter Types.AngleDeg rpy_0[3] = {0, 0, 0} "Initial platform roll, pitch, yaw" annotation(Dialog(group = "Geometry"));
   parameter Types.Mass mPlatform = 15 "Platform mass (the paper gives none)" annotation(Dialog(group = "Platform"));
   parameter Types.Inertia IPlatform[3, 3] = [1.302, 0, 0; 0, 0.371, 0; 0, 0, 1.121] "Platform inertia (solid box 0.275 x 0.906 x 0.47 m)" annotation(Dialog(group = "Platform"));
-  final parameter Types.Length l0[8] = {sqrt((bB[i, :] - rB_0 - pP[i, :])*(bB[i, :] - rB_0 - pP[i, :])) for i in 1:8}
+  final parameter Real R0[3, 3] = CableRobots.Platforms.rotationFromRpy(rpy_0) "Initial platform attitude";
+  final parameter Types.Position pP0[8, 3] = pP*transpose(R0) "Attachment points at the start, world orientation";
+  final parameter Types.Length l0[8] = {sqrt((bB[i, :] - rB_0 - pP0[i, :])*(bB[i, :] - rB_0 - pP0[i, :])) for i in 1:8}
     "Initial cable lengths: the distances from the pulleys to the attachment points at the start";
   input Types.Length lCmd[8](start = l0) "Commanded (unstretched) cable lengths from the winches";
   CableRobots.Components.Fixed pulley[8](r = bB) "Pulley exits";
   CableRobots.Cables.ExtensibleCable cable[8](
     each nElm = nElm, l0 = l0, each mSpec = mSpec, each diam = diam, each E = E, each dAxial = dAxial,
-    each cRot = cRot, each dRot = dRot, each rB_0 = rB_0, bB = bB, pP = pP,
+    each cRot = cRot, each dRot = dRot, each rB_0 = rB_0, bB = bB, pP = pP0,
     each stiffnessRule = stiffnessRule) "The eight cables";
-  CableRobots.Platforms.RigidPlatform platform(n = 8, pP = pP, m = mPlatform, I = IPlatform, r_start = rB_0) "The platform";
+  CableRobots.Platforms.RigidPlatform platform(n = 8, pP = pP, m = mPlatform, I = IPlatform, r_start = rB_0, rpy_start = rpy_0) "The platform";
   output Types.Position r[3] "Platform position";
   output Types.AngleDeg rpy[3] "Platform roll, pitch, yaw";
   output Types.Length l[8] "Cable lengths";

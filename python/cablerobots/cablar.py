@@ -1,0 +1,379 @@
+"""The CABLAR robot on a trajectory (``cablerobots cablar``): the paper's Figures 7-9.
+
+The trajectory (Table 4 by default) is turned into feed-forward winch commands in Python
+(inverse kinematics, a QP tension distribution, elastic-stretch compensation; see
+:mod:`cablerobots.winch`) and drives the CABLAR FMU's inputs ``lCmd[1..8]``:
+
+- ``me``: fmpy's CVode on the Model Exchange FMU with the commands as an input signal;
+- ``cs``: the FMU's own Rosenbrock solver (Co-Simulation) with the same input signal;
+- ``cosim``: a closed loop: a Python PI controller on the platform pose steps the
+  Co-Simulation FMU at 1 kHz through fmpy's FMU2Slave and corrects the feed-forward
+  commands with the measured pose each step.
+
+x is reported relative to the platform's nominal plane, the pulley plane x = 0.4 m.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import pandas as pd
+
+from .errors import InputError, SimulationError
+from .geometry import NOMINAL_PLANE_X_M, CablarGeometry
+from .trajectory import Trajectory
+
+CABLAR_MODEL = "CableRobots.Examples.CABLARHold"
+N_CABLES = 8
+RULES = {"paper": 1, "series": 2}
+MODES = ("me", "cs", "cosim")
+FEEDFORWARD_RATE_HZ = 100.0
+OUTPUT_INTERVAL_S = 0.01
+COSIM_STEP_S = 1e-3
+SLACK_TENSION_N = 0.5  # a cable below this tension counts as slack
+E_PA = 125e9  # Young's modulus of the FMU's cables (its default)
+DIAMETER_M = 0.005
+POSE = ("x", "y", "z", "roll", "pitch", "yaw")
+
+
+@dataclass
+class CablarRun:
+    """A finished run: the results table and its summary."""
+
+    results: pd.DataFrame
+    summary: dict
+
+
+def cablar_fmu(nelm: int = 5, rule: str = "paper", fmu_dir: Path | str = "fmus", backend: str = "auto",
+               library: Path | None = None, progress: Callable[[str], None] | None = None) -> Path:
+    """The CABLAR FMU for ``nelm`` elements per cable and a stiffness rule, built when needed."""
+    from .export import ensure_fmu
+    from .library import default_library
+
+    if rule not in RULES:
+        raise InputError(f"unknown stiffness rule {rule!r} (choose paper or series)")
+    if not isinstance(nelm, (int, np.integer)) or nelm < 1:
+        raise InputError(f"nElm must be an integer of at least 1, got {nelm}")
+    modifiers = {}
+    if nelm != 5:
+        modifiers["nElm"] = int(nelm)
+    if rule != "paper":
+        modifiers["stiffnessRule"] = RULES[rule]
+    return ensure_fmu(library or default_library(), CABLAR_MODEL, fmu_dir, backend=backend,
+                      modifiers=modifiers, progress=progress)
+
+
+def load_trajectory(path: Path | str | None) -> Trajectory:
+    """Table 4 (70 s) or a user CSV (columns x, y, z [m], optional roll, pitch, yaw [deg], duration_s)."""
+    return Trajectory.from_table4() if path is None else Trajectory.from_csv(path)
+
+
+def _start_values(trajectory: Trajectory) -> dict[str, float]:
+    start = trajectory.sample(np.array([0.0]))
+    values = {f"rB_0[{i + 1}]": float(start.position_m[0, i]) for i in range(3)}
+    values.update({f"rpy_0[{i + 1}]": float(np.degrees(start.rpy_rad[0, i])) for i in range(3)})
+    return values
+
+
+def _output_names() -> list[str]:
+    names = [f"r[{i}]" for i in (1, 2, 3)] + [f"rpy[{i}]" for i in (1, 2, 3)]
+    for quantity in ("l", "k", "m", "T"):
+        names += [f"{quantity}[{i}]" for i in range(1, N_CABLES + 1)]
+    return names
+
+
+def _progress_bar(total_s: float, label: str):
+    from tqdm import tqdm
+
+    bar = tqdm(total=round(total_s, 3), desc=label, unit="s sim", file=sys.stderr,
+               bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.0f} s [{elapsed}<{remaining}]")
+    state = {"last": 0.0}
+
+    def update(t: float) -> None:
+        if t - state["last"] >= 0.1 or t >= total_s:
+            state["last"] = t
+            bar.n = round(min(t, total_s), 3)  # set, not add: no rounding drift past the total
+            bar.refresh()
+
+    return bar, update
+
+
+def run_open_loop(fmu: Path, trajectory: Trajectory, commands, mode: str, progress: bool = True) -> pd.DataFrame:
+    """ME or CS with the feed-forward commands as the input signal."""
+    from .fmu import input_signal, simulate
+
+    signal = input_signal(commands.time_s, {f"lCmd[{i + 1}]": commands.commanded_lengths_m[:, i]
+                                            for i in range(N_CABLES)})
+    bar, update = _progress_bar(trajectory.total_duration_s, f"CABLAR {mode}") if progress else (None, None)
+    try:
+        return simulate(fmu, mode, stop_time=trajectory.total_duration_s, start_values=_start_values(trajectory),
+                        inputs=signal, outputs=_output_names(), output_interval=OUTPUT_INTERVAL_S,
+                        relative_tolerance=1e-6, progress=update)
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+@dataclass
+class PoseController:
+    """PI correction of the winch commands from the measured pose error.
+
+    A pose correction dX (position and small rotation) changes the cable lengths by
+    dl = -A^T dX (A the structure matrix at the desired pose), so the commands become
+    l_ff - A^T (kp e + ki * integral of e), e = desired - measured pose (m, rad).
+    """
+
+    kp: float = 0.5
+    ki: float = 2.0
+
+    def __post_init__(self) -> None:
+        self.integral = np.zeros(6)
+
+    def correction(self, structure: np.ndarray, error: np.ndarray, dt: float) -> np.ndarray:
+        self.integral += error * dt
+        return -structure.T @ (self.kp * error + self.ki * self.integral)
+
+
+def run_cosim(fmu: Path, trajectory: Trajectory, commands, progress: bool = True,
+              controller: PoseController | None = None, step_s: float = COSIM_STEP_S) -> pd.DataFrame:
+    """Closed loop at 1 kHz through fmpy's FMU2Slave (Co-Simulation)."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    from .kinematics import inverse_kinematics
+
+    controller = controller or PoseController()
+    geometry = CablarGeometry()
+    md = read_model_description(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    unzipped = extract(str(fmu))
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier,
+                      instanceName="cablar")
+    outputs = _output_names()
+    out_refs = [vr[n] for n in outputs]
+    in_refs = [vr[f"lCmd[{i + 1}]"] for i in range(N_CABLES)]
+    pose_refs = [vr[n] for n in outputs[:6]]
+    stop = trajectory.total_duration_s
+    n_steps = int(round(stop / step_s))
+    record_every = max(1, int(round(OUTPUT_INTERVAL_S / step_s)))
+    times = np.arange(n_steps + 1) * step_s
+    desired = trajectory.sample(times)
+    feedforward = np.column_stack([np.interp(times, commands.time_s, commands.commanded_lengths_m[:, i])
+                                   for i in range(N_CABLES)])
+    rows = []
+    bar, update = _progress_bar(stop, "CABLAR cosim") if progress else (None, None)
+    try:
+        slave.instantiate(loggingOn=False)
+        slave.setupExperiment(tolerance=1e-6, startTime=0.0, stopTime=stop)
+        starts = _start_values(trajectory)
+        slave.setReal([vr[n] for n in starts], list(starts.values()))
+        slave.setReal(in_refs, list(feedforward[0]))
+        slave.enterInitializationMode()
+        slave.exitInitializationMode()
+        rows.append([0.0] + list(slave.getReal(out_refs)))
+        for k in range(n_steps):
+            pose = np.array(slave.getReal(pose_refs))
+            pose[3:] = np.radians(pose[3:])
+            target = np.concatenate([desired.position_m[k], desired.rpy_rad[k]])
+            state = inverse_kinematics(desired.position_m[k], desired.rpy_rad[k], geometry)
+            command = feedforward[k + 1] + controller.correction(state.structure_matrix, target - pose, step_s)
+            slave.setReal(in_refs, list(command))
+            try:
+                slave.doStep(currentCommunicationPoint=times[k], communicationStepSize=step_s)
+            except Exception as err:  # fmpy raises plain Exceptions for FMI errors
+                raise SimulationError(f"{fmu.name} (cosim) failed at t = {times[k]:.3f} s: {err}") from None
+            if (k + 1) % record_every == 0:
+                rows.append([times[k + 1]] + list(slave.getReal(out_refs)))
+                if update is not None:
+                    update(times[k + 1])
+        slave.terminate()
+    finally:
+        if bar is not None:
+            bar.close()
+        try:
+            slave.freeInstance()
+        except Exception:
+            pass
+        import shutil
+
+        shutil.rmtree(unzipped, ignore_errors=True)
+    return pd.DataFrame(rows, columns=["time"] + outputs)
+
+
+def results_table(raw: pd.DataFrame, trajectory: Trajectory) -> pd.DataFrame:
+    """results.csv: time, desired and simulated pose (x relative to the pulley plane), l, k, m, T."""
+    t = raw["time"].to_numpy()
+    desired = trajectory.sample(t)
+    table = {"time": t}
+    des = np.column_stack([desired.position_m, np.degrees(desired.rpy_rad)])
+    des[:, 0] -= NOMINAL_PLANE_X_M
+    sim = np.column_stack([raw[f"r[{i}]"] for i in (1, 2, 3)] + [raw[f"rpy[{i}]"] for i in (1, 2, 3)])
+    sim[:, 0] -= NOMINAL_PLANE_X_M
+    for j, name in enumerate(POSE):
+        table[f"{name}_des"] = des[:, j]
+    for j, name in enumerate(POSE):
+        table[name] = sim[:, j]
+    for quantity in ("l", "k", "m", "T"):
+        for i in range(1, N_CABLES + 1):
+            table[f"{quantity}{i}"] = raw[f"{quantity}[{i}]"].to_numpy()
+    return pd.DataFrame(table)
+
+
+def slack_events(tensions: np.ndarray, threshold: float = SLACK_TENSION_N) -> int:
+    """How many times any cable's tension falls below ``threshold`` from above."""
+    below = tensions < threshold
+    return int(np.sum(below[1:] & ~below[:-1]))
+
+
+def summarize(results: pd.DataFrame, wall_time_s: float, mode: str, rule: str, nelm: int, fmu: Path) -> dict:
+    tensions = results[[f"T{i}" for i in range(1, N_CABLES + 1)]].to_numpy()
+    pose_err = {n: results[n].to_numpy() - results[f"{n}_des"].to_numpy() for n in POSE}
+    duration = float(results["time"].iloc[-1])
+    numbers = results.drop(columns=["time"]).to_numpy()
+    kl = results[[f"k{i}" for i in range(1, 9)]].to_numpy() * results[[f"l{i}" for i in range(1, 9)]].to_numpy()
+    ml = results[[f"m{i}" for i in range(1, 9)]].to_numpy() / results[[f"l{i}" for i in range(1, 9)]].to_numpy()
+    return {
+        "duration_s": duration,
+        "max_abs_x_dev_m": float(np.max(np.abs(pose_err["x"]))),
+        "max_abs_yz_tracking_error_m": float(np.max(np.hypot(pose_err["y"], pose_err["z"]))),
+        "max_abs_orientation_deg": float(max(np.max(np.abs(pose_err[n])) for n in ("roll", "pitch", "yaw"))),
+        "min_tension_N": float(tensions.min()),
+        "max_tension_N": float(tensions.max()),
+        "slack_events": slack_events(tensions),
+        "slack_threshold_N": SLACK_TENSION_N,
+        "wall_time_s": wall_time_s,
+        "real_time_factor": duration / wall_time_s if wall_time_s > 0 else None,
+        "kl_relative_spread": float(np.max(np.ptp(kl, axis=0) / np.mean(kl, axis=0))),
+        "m_per_l_relative_spread": float(np.max(np.ptp(ml, axis=0) / np.mean(ml, axis=0))),
+        "any_nan": bool(not np.all(np.isfinite(numbers))),
+        "mode": mode,
+        "stiffness_rule": rule,
+        "nElm": nelm,
+        "x_reference_plane_m": NOMINAL_PLANE_X_M,
+        "fmu": str(fmu),
+    }
+
+
+def _figure(results: pd.DataFrame, names: tuple[str, ...], unit: str, title: str, path: Path) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .output import save_figure
+
+    fig, axes = plt.subplots(len(names), 1, figsize=(9, 2.4 * len(names)), sharex=True)
+    for ax, name in zip(axes, names):
+        ax.plot(results["time"], results[f"{name}_des"], "k--", lw=1, label="desired")
+        ax.plot(results["time"], results[name], color="tab:red", lw=1, label="simulated")
+        label = f"{name} rel. to x = {NOMINAL_PLANE_X_M} m" if name == "x" else name
+        ax.set_ylabel(f"{label} ({unit})")
+        ax.grid(alpha=0.3)
+    axes[0].set_title(title)
+    axes[0].legend(loc="upper right", fontsize=8)
+    axes[-1].set_xlabel("time (s)")
+    return save_figure(fig, path)
+
+
+def plot_cables(results: pd.DataFrame, path: Path, title: str) -> Path:
+    """fig9: length, stiffness and mass of cables 1-4 (the paper's Figure 9)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .output import save_figure
+
+    fig, axes = plt.subplots(3, 1, figsize=(9, 7.5), sharex=True)
+    colors = ["tab:red", "tab:blue", "tab:green", "tab:purple"]
+    for quantity, ax, unit in zip(("l", "k", "m"), axes, ("m", "N/m", "kg")):
+        for i, color in zip(range(1, 5), colors):
+            ax.plot(results["time"], results[f"{quantity}{i}"], color=color, lw=1.2, label=f"c{i}")
+        ax.set_ylabel({"l": "length", "k": "stiffness", "m": "mass"}[quantity] + f" ({unit})")
+        ax.grid(alpha=0.3)
+    axes[0].legend(ncol=4, fontsize=8)
+    axes[0].set_title(title)
+    axes[-1].set_xlabel("time (s)")
+    return save_figure(fig, path)
+
+
+def run(trajectory_file: Path | str | None = None, rule: str = "paper", nelm: int = 5, mode: str = "cs",
+        out: Path | str = "results/cablar", fmu_dir: Path | str = "fmus", backend: str = "auto",
+        progress: bool = True) -> CablarRun:
+    """The whole study; writes results.csv, fig7/8/9 PNGs and summary.json into ``out``."""
+    from .output import write_csv, write_json
+
+    if mode not in MODES:
+        raise InputError(f"unknown mode {mode!r} (choose {', '.join(MODES)})")
+    out = Path(out)
+    trajectory = load_trajectory(trajectory_file)
+    fmu = cablar_fmu(nelm, rule, fmu_dir, backend,
+                     progress=(lambda s: print(s, file=sys.stderr, flush=True)) if progress else None)
+    sample_t = np.linspace(0.0, trajectory.total_duration_s,
+                           int(round(trajectory.total_duration_s * FEEDFORWARD_RATE_HZ)) + 1)
+    commands = _feedforward(trajectory, sample_t, nelm, rule)
+    started = time.perf_counter()
+    if mode == "cosim":
+        raw = run_cosim(fmu, trajectory, commands, progress)
+    else:
+        raw = run_open_loop(fmu, trajectory, commands, mode, progress)
+    wall = time.perf_counter() - started
+    results = results_table(raw, trajectory)
+    summary = summarize(results, wall, mode, rule, nelm, fmu)
+    summary["feedforward_tension_range_N"] = [float(commands.tensions_n.min()), float(commands.tensions_n.max())]
+    if summary["any_nan"]:
+        raise SimulationError(f"the CABLAR {mode} run produced NaN values")
+    write_csv(results, out / "results.csv")
+    label = f"CABLAR, {rule} stiffness, nElm = {nelm}, {mode}"
+    _figure(results, ("x", "y", "z"), "m", f"Platform position: desired vs simulated ({label})",
+            out / "fig7_position.png")
+    _figure(results, ("roll", "pitch", "yaw"), "deg", f"Platform orientation ({label})",
+            out / "fig8_orientation.png")
+    plot_cables(results, out / "fig9_cable_lkm.png", f"Cable length, stiffness and mass, cables 1-4 ({label})")
+    write_json(summary, out / "summary.json")
+    return CablarRun(results, summary)
+
+
+def _feedforward(trajectory: Trajectory, sample_t: np.ndarray, nelm: int, rule: str):
+    from .winch import feedforward_commands
+
+    area = np.pi * DIAMETER_M ** 2 / 4
+    return feedforward_commands(trajectory, sample_t, E_PA, area, nelm, rule)
+
+
+def format_summary(summary: dict) -> str:
+    s = summary
+    return "\n".join([
+        f"CABLAR {s['mode']} ({s['stiffness_rule']} stiffness, nElm = {s['nElm']}): {s['duration_s']:.1f} s simulated "
+        f"in {s['wall_time_s']:.1f} s (real-time factor {s['real_time_factor']:.2f})",
+        f"  max |x deviation| {s['max_abs_x_dev_m'] * 100:.3f} cm, max |yz error| "
+        f"{s['max_abs_yz_tracking_error_m'] * 100:.3f} cm, max |orientation| {s['max_abs_orientation_deg']:.3f} deg",
+        f"  tensions {s['min_tension_N']:.2f} .. {s['max_tension_N']:.2f} N, slack events {s['slack_events']}; "
+        f"k*l and m/l constant to {max(s['kl_relative_spread'], s['m_per_l_relative_spread']):.1e}",
+    ])
+
+
+def _command(args: argparse.Namespace) -> int:
+    run_result = run(args.trajectory, args.stiffness, args.nelm, args.mode, args.out, args.fmus, args.backend)
+    print(format_summary(run_result.summary))
+    print(f"wrote {Path(args.out) / 'results.csv'}, fig7_position.png, fig8_orientation.png, "
+          "fig9_cable_lkm.png, summary.json")
+    return 0
+
+
+def add_command(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("cablar", help="the CABLAR robot on the Table 4 trajectory (Figures 7-9)")
+    p.add_argument("--trajectory", help="CSV with columns x,y,z [m], optional roll,pitch,yaw [deg], duration_s")
+    p.add_argument("--stiffness", default="paper", choices=sorted(RULES), help="element stiffness rule")
+    p.add_argument("--nelm", type=int, default=5, help="elements per cable (default 5)")
+    p.add_argument("--mode", default="cs", choices=MODES, help="me, cs or cosim (closed loop at 1 kHz)")
+    p.add_argument("--out", default="results/cablar", help="output directory")
+    p.add_argument("--fmus", default="fmus", help="where FMUs are built")
+    p.add_argument("--backend", default="auto", choices=["auto", "builtin", "openmodelica"])
+    p.set_defaults(func=_command)
