@@ -1,4 +1,5 @@
-"""``cablerobots demo``: the main job — build the FMUs and run the studies."""
+"""``cablerobots demo``: the main job — build the FMUs, run the sag validation and the CABLAR
+trajectory, write the report."""
 
 from __future__ import annotations
 
@@ -7,16 +8,39 @@ import sys
 from pathlib import Path
 
 
-def run(out: Path, fmu_dir: Path, backend: str = "auto") -> int:
+def _say(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+def run(out: Path, fmu_dir: Path, backend: str = "auto", rules: tuple[str, ...] = ("paper", "series"),
+        mode: str = "cs") -> int:
+    """Returns 0 when every check passed, 1 otherwise (the report is written either way)."""
+    from . import cablar, sag
     from .export import ensure_fmu
     from .library import default_library, example_models
+    from .report import write_report
 
     library = default_library()
     models = example_models(library)
+    fmus = []
     for i, model in enumerate(models, 1):
-        print(f"[{i}/{len(models)}] building {model}", file=sys.stderr, flush=True)
-        print(f"built {ensure_fmu(library, model, fmu_dir, backend=backend)}")
-    return 0
+        _say(f"[{i}/{len(models)}] FMU {model}")
+        fmus.append(str(ensure_fmu(library, model, fmu_dir, backend=backend, progress=_say)))
+        print(f"built {fmus[-1]}")
+    _say("sag validation (Table 6)")
+    sag_report = sag.run(out=out / "sag", fmu_dir=fmu_dir, backend=backend)
+    print(sag.format_report(sag_report))
+    runs, dirs = {}, {}
+    for rule in rules:
+        name = f"{rule} stiffness, {mode}"
+        _say(f"CABLAR trajectory: {name}")
+        directory = out / f"cablar_{rule}"
+        result = cablar.run(rule=rule, mode=mode, out=directory, fmu_dir=fmu_dir, backend=backend)
+        print(cablar.format_summary(result.summary))
+        runs[name], dirs[name] = result.summary, directory
+    report = write_report(out, sag_report.summary, out / "sag", runs, dirs, fmus)
+    print(f"report: {report}")
+    return 0 if sag_report.passed else 1
 
 
 def add_command(sub: argparse._SubParsersAction) -> None:
@@ -24,4 +48,5 @@ def add_command(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default="results", help="results directory")
     p.add_argument("--fmus", default="fmus", help="where the FMUs are built")
     p.add_argument("--backend", default="auto", choices=["auto", "builtin", "openmodelica"])
-    p.set_defaults(func=lambda a: run(Path(a.out), Path(a.fmus), a.backend))
+    p.add_argument("--mode", default="cs", choices=["me", "cs", "cosim"], help="how to run CABLAR")
+    p.set_defaults(func=lambda a: run(Path(a.out), Path(a.fmus), a.backend, mode=a.mode))
