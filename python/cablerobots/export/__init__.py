@@ -11,10 +11,11 @@ from __future__ import annotations
 import hashlib
 import time
 import zipfile
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 import re
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Iterator, Mapping
 
 from ..errors import BackendUnavailableError, InputError
 from . import openmodelica
@@ -137,9 +138,28 @@ def export_fmu_report(
 
     digest = source_digest(library, model, fmi_type, chosen, modifiers)
     identifier = model_identifier(model, modifiers)
-    if not force and target.is_file() and (_guid_of(target) or "") == builtin.guid_for(identifier, digest):
-        return ExportReport(target, chosen, False)
-    return builtin.export(library, model, target, fmi_type, digest, identifier, modifiers, progress=progress)
+    guid = builtin.guid_for(identifier, digest)
+    with _build_lock(target):  # parallel jobs wanting the same FMU build it once
+        if not force and target.is_file() and (_guid_of(target) or "") == guid:
+            return ExportReport(target, chosen, False)
+        return builtin.export(library, model, target, fmi_type, digest, identifier, modifiers, progress=progress)
+
+
+@contextmanager
+def _build_lock(target: Path) -> Iterator[None]:
+    """An exclusive lock per FMU file (POSIX flock; a no-op where that is unavailable)."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX
+        yield
+        return
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with open(target.with_name(f".{target.name}.lock"), "w") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 def ensure_fmu(library: str | Path, model: str, out_dir: str | Path, backend: str = "auto",
