@@ -46,6 +46,7 @@ def compile_shared_library(sources: GeneratedSources, optimisation: str = "-O2")
         cc, "-shared", "-fPIC", optimisation, "-std=gnu99", "-fvisibility=hidden",
         "-DCASADI_SYMBOL_EXPORT=", f"-I{fmi_headers()}", f"-I{sources.directory}", f"-I{WRAPPER_DIR}",
         str(WRAPPER_DIR / "fmu_wrapper.c"), str(WRAPPER_DIR / "rosenbrock.c"),
+        str(WRAPPER_DIR / "sparse_lu.c"),
         *[str(c) for c in sources.c_files], "-lm", "-o", str(out),
     ]
     result = subprocess.run(command, capture_output=True, text=True)

@@ -15,6 +15,7 @@ import casadi as ca
 import numpy as np
 
 from .. import __version__
+from . import sparsity
 from .frontend import RUMOCA_VERSION, Experiment
 from .translate import (ALGEBRAIC, CALCULATED, CONSTANT, DERIVATIVE, INPUT, OUTPUT, PARAMETER, STATE,
                         OdeModel, ScalarVariable)
@@ -125,16 +126,20 @@ def model_functions(model: OdeModel) -> tuple[list[ca.Function], JacobianColorin
 
 
 def generate(model: OdeModel, model_identifier: str, experiment: Experiment, directory: Path,
-             guid: str, fmi_type: str = "me_cs") -> GeneratedSources:
-    """Write model_funcs.c/.h, model_data.h and modelDescription.xml into ``directory``."""
+             guid: str, fmi_type: str = "me_cs", linear_solver: str = "auto") -> GeneratedSources:
+    """Write model_funcs.c/.h, model_data.h and modelDescription.xml into ``directory``.
+
+    ``linear_solver`` of the Co-Simulation integrator: "auto" (sparse LU when it pays, see
+    :func:`.sparsity.plan`), "sparse" or "dense"."""
     directory.mkdir(parents=True, exist_ok=True)
     functions, coloring = model_functions(model)
+    lu = sparsity.plan(len(coloring.color), coloring.colind, coloring.row, linear_solver)
     generator = ca.CodeGenerator("model_funcs.c", {"with_header": True, "casadi_real": "double"})
     for f in functions:
         generator.add(f)
     generator.generate(str(directory) + "/")
     variables = ordered_variables(model)
-    (directory / "model_data.h").write_text(_model_data(model, variables, model_identifier, guid, coloring))
+    (directory / "model_data.h").write_text(_model_data(model, variables, model_identifier, guid, coloring, lu))
     description = directory / "modelDescription.xml"
     description.write_text(_model_description(model, variables, model_identifier, guid, experiment, fmi_type))
     c_file = directory / "model_funcs.c"
@@ -161,7 +166,7 @@ def _c_array(ctype: str, name: str, items: list[str]) -> str:
 
 
 def _model_data(model: OdeModel, variables: list[ScalarVariable], identifier: str, guid: str,
-                coloring: JacobianColoring) -> str:
+                coloring: JacobianColoring, lu: sparsity.SparseLU | None = None) -> str:
     counts = {role: 0 for role in LAYOUT}
     for v in variables:
         counts["z" if v.role in (ALGEBRAIC, OUTPUT) else v.role] += 1
@@ -211,10 +216,32 @@ def _model_data(model: OdeModel, variables: list[ScalarVariable], identifier: st
         _c_array("int", "Z_OUTPUT_INDEX", _output_positions(variables)),
         _c_array("char", "ASSERT_IS_ERROR", ["1" if a.level == "error" else "0" for a in model.assertions]),
         _c_array("char", "ASSERT_PARAMETERS_ONLY", ["1" if a.parameters_only else "0" for a in model.assertions]),
+        *_sparse_lu_tables(lu),
         "#endif",
         "",
     ]
     return "\n".join(lines)
+
+
+def _sparse_lu_tables(lu: sparsity.SparseLU | None) -> list[str]:
+    """USE_SPARSE_LU and, when set, the static-pivot LU of W = I/(h*gamma) - J (c/sparse_lu.h):
+    the pivot order, the factor pattern and where each Jacobian non-zero goes in it."""
+    if lu is None:
+        return ["#define USE_SPARSE_LU 0"]
+    def ints(values: list[int]) -> list[str]:
+        return [str(v) for v in values]
+
+    return [
+        f"/* sparse LU: nnz(L+U) = {lu.nnz} of n^2 = {lu.n * lu.n}, {lu.flops} flops per factorisation "
+        f"(dense {lu.dense_flops}) */",
+        "#define USE_SPARSE_LU 1",
+        f"#define LU_NNZ {lu.nnz}",
+        _c_array("int", "LU_PERM", ints(lu.perm)),
+        _c_array("int", "LU_COLPTR", ints(lu.colptr)),
+        _c_array("int", "LU_ROWIND", ints(lu.rowind)),
+        _c_array("int", "LU_DIAG", ints(lu.diag)),
+        _c_array("int", "LU_JAC_MAP", ints(lu.jac_map)),
+    ]
 
 
 def _output_positions(variables: list[ScalarVariable]) -> list[str]:

@@ -16,6 +16,9 @@
  *   [ x | der(x) | z | u | p | cp | constants ]
  * Co-Simulation integrates with the embedded Rosenbrock method of rosenbrock.c using the
  * analytic Jacobian; inputs are held over a step, or follow first-order input derivatives.
+ * With USE_SPARSE_LU (model_data.h) its iteration matrix W = I/(h*gamma) - J is factored by
+ * the static-pattern sparse LU of sparse_lu.c (pattern and ordering from sparsity.py), with
+ * the dense partial-pivoting LU as the fallback for a step whose static pivot is too small.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -27,6 +30,9 @@
 #include "model_data.h"
 #include "model_funcs.h"
 #include "rosenbrock.h"
+#if USE_SPARSE_LU
+#include "sparse_lu.h"
+#endif
 
 #define OFF_X 0
 #define OFF_XD (OFF_X + NX)
@@ -63,6 +69,14 @@ typedef struct {
     rb_solver *rb;
     double atol[DIM(NX)];
     double jac_c[DIM(NX * (JAC_NCOLORS + 1))]; /* compressed Jacobian, then df/dt */
+#if USE_SPARSE_LU
+    double lu_val[LU_NNZ]; /* W on the pattern of its factors, then L and U */
+    double lu_work[NX];    /* zero between calls of slu_factor */
+    double *lu_dense;      /* NX*NX: W with partial pivoting when a static pivot fails */
+    int lu_piv[NX];
+    int lu_use_dense;      /* the last factorisation is the dense one */
+    long lu_fallbacks;     /* factorisations that fell back to the dense LU */
+#endif
     double tolerance;
     int tolerance_defined;
     /* first-order input derivatives (fmi2SetRealInputDerivatives): during a step the
@@ -73,6 +87,11 @@ typedef struct {
 } Model;
 
 static const double ZERO[1] = {0.0};
+
+#if USE_SPARSE_LU
+static int rb_lsetup_cb(void *ctx, double t, const double *x, int jac_ok, double hgamma_inv, double *dfdt);
+static int rb_lsolve_cb(void *ctx, double *b);
+#endif
 
 /* ---------------------------------------------------------------------------------- */
 static void logmsg(Model *m, fmi2Status status, const char *category, const char *fmt, ...) {
@@ -273,6 +292,9 @@ void fmi2FreeInstance(fmi2Component c) {
     Model *m = (Model *)c;
     if (!m) return;
     if (m->rb) rb_free(m->rb);
+#if USE_SPARSE_LU
+    release(m, m->lu_dense);
+#endif
     release(m, (void *)m->arg);
     release(m, m->res);
     release(m, m->iw);
@@ -320,6 +342,15 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
         m->rb->rtol = m->tolerance;
         for (i = 0; i < NX; i++) m->atol[i] = m->tolerance * STATE_NOMINAL[i];
         m->rb->atol = m->atol;
+#if USE_SPARSE_LU
+        if (!m->lu_dense) m->lu_dense = (double *)alloc(m, (size_t)NX * NX, sizeof(double));
+        if (!m->lu_dense) {
+            m->state = ST_ERROR;
+            return fail(m, "%s", "out of memory for the integrator");
+        }
+        memset(m->lu_work, 0, sizeof m->lu_work);
+        rb_set_linear_solver(m->rb, rb_lsetup_cb, rb_lsolve_cb);
+#endif
     }
     m->state = (m->type == fmi2ModelExchange) ? ST_EVENT : ST_STEP;
     return status;
@@ -638,11 +669,11 @@ static int rb_rhs_cb(void *ctx, double t, const double *x, double *f) {
     return nonfinite(f, NX);
 }
 
-static int rb_jac_cb(void *ctx, double t, const double *x, double *J, double *dfdt) {
-    Model *m = (Model *)ctx;
+/* The compressed Jacobian into m->jac_c, and df/dt. */
+static int eval_jac_c(Model *m, double t, const double *x, double *dfdt) {
     const double *in[5] = {&t, x, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCP)};
     double *out[1] = {m->jac_c};
-    int j, k;
+    int j;
     inputs_at(m, t);
     if (call(m, cr_jac, 5, in, 1, out)) return 1;
     memcpy(dfdt, m->jac_c + NX * JAC_NCOLORS, sizeof(double) * NX);
@@ -655,6 +686,13 @@ static int rb_jac_cb(void *ctx, double t, const double *x, double *J, double *df
         if (call(m, cr_dir, 7, in_d, 2, out_d)) return 1;
         for (j = 0; j < NX; j++) dfdt[j] += dxd[j];
     }
+    return 0;
+}
+
+static int rb_jac_cb(void *ctx, double t, const double *x, double *J, double *dfdt) {
+    Model *m = (Model *)ctx;
+    int j, k;
+    if (eval_jac_c(m, t, x, dfdt)) return 1;
     /* Column j of the Jacobian was computed in the directional derivative of its colour. */
     memset(J, 0, sizeof(double) * NX * NX);
     for (j = 0; j < NX; j++)
@@ -662,6 +700,44 @@ static int rb_jac_cb(void *ctx, double t, const double *x, double *J, double *df
             J[JAC_ROW[k] + j * NX] = m->jac_c[JAC_ROW[k] + JAC_COLOR[j] * NX];
     return 0;
 }
+
+#if USE_SPARSE_LU
+static const slu_pattern LU_PATTERN = {NX, LU_COLPTR, LU_ROWIND, LU_DIAG, LU_PERM};
+
+/* rb_lsetup_fn: W = I*hgamma_inv - J on the factor pattern (J from m->jac_c, evaluated afresh
+ * unless jac_ok), factored by the sparse LU, or densely when a static pivot fails. */
+static int rb_lsetup_cb(void *ctx, double t, const double *x, int jac_ok, double hgamma_inv, double *dfdt) {
+    Model *m = (Model *)ctx;
+    int j, k;
+    if (!jac_ok && eval_jac_c(m, t, x, dfdt)) return -1;
+    memset(m->lu_val, 0, sizeof m->lu_val);
+    for (j = 0; j < NX; j++)
+        for (k = JAC_COLIND[j]; k < JAC_COLIND[j + 1]; k++)
+            m->lu_val[LU_JAC_MAP[k]] = -m->jac_c[JAC_ROW[k] + JAC_COLOR[j] * NX];
+    if (nonfinite(m->lu_val, LU_NNZ)) return -1;
+    for (j = 0; j < NX; j++) m->lu_val[LU_DIAG[j]] += hgamma_inv;
+    m->lu_use_dense = 0;
+    if (slu_factor(&LU_PATTERN, m->lu_val, m->lu_work, SLU_PIVOT_TOL) == 0) return 0;
+    /* a tiny or non-finite static pivot: this step uses the dense LU with partial pivoting */
+    if (m->lu_fallbacks++ == 0)
+        logmsg(m, fmi2OK, "logStatusWarning", "t = %g: sparse LU pivot too small, dense LU for this step", t);
+    m->lu_use_dense = 1;
+    memset(m->lu_dense, 0, sizeof(double) * NX * NX);
+    for (j = 0; j < NX; j++) {
+        for (k = JAC_COLIND[j]; k < JAC_COLIND[j + 1]; k++)
+            m->lu_dense[JAC_ROW[k] + j * NX] = -m->jac_c[JAC_ROW[k] + JAC_COLOR[j] * NX];
+        m->lu_dense[j + j * NX] += hgamma_inv;
+    }
+    return rb_lu_factor(m->lu_dense, m->lu_piv, NX) ? 1 : 0;
+}
+
+static int rb_lsolve_cb(void *ctx, double *b) {
+    Model *m = (Model *)ctx;
+    if (m->lu_use_dense) rb_lu_solve(m->lu_dense, m->lu_piv, NX, b);
+    else slu_solve(&LU_PATTERN, m->lu_val, b, m->lu_work);
+    return 0;
+}
+#endif
 
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
                       fmi2Boolean noSetFMUStatePriorToCurrentPoint) {

@@ -24,7 +24,9 @@
  *           + sum_{j<i} (c_ij / h) k_j + h d_i df/dt(t0,x0),   i = 1..6
  *   x1  = x0 + sum_i b_i k_i,  with b = (a51, a52, a53, a54, 1, 1)
  *   err = k_6                 (the embedded solution is x1 - k_6 = stage 6)
- * One LU factorisation of W per step attempt, reused by the 6 solves.
+ * One LU factorisation of W per step attempt, reused by the 6 solves: the built-in dense
+ * LU with partial pivoting, or the caller's linear solver (rb_set_linear_solver, e.g. the
+ * sparse LU of sparse_lu.c), which evaluates the Jacobian itself.
  *
  * Step-size control: weighted RMS norm with weights
  *   w_i = atol_i + rtol * max(|x0_i|, |x1_i|),
@@ -179,6 +181,19 @@ static void lu_solve(const double *LU, const int *piv, int n, double *b)
     }
 }
 
+int rb_lu_factor(double *A, int *piv, int n)
+{
+    if (!A || !piv || n < 0)
+        return 1;
+    return lu_factor(A, piv, n);
+}
+
+void rb_lu_solve(const double *LU, const int *piv, int n, double *b)
+{
+    if (LU && piv && b && n > 0)
+        lu_solve(LU, piv, n, b);
+}
+
 static double clampd(double v, double lo, double hi)
 {
     return v < lo ? lo : (v > hi ? hi : v);
@@ -276,6 +291,15 @@ void rb_reset(rb_solver *s)
     s->err_acc = 1.0;
     s->have_acc = 0;
     s->last_rejected = 0;
+}
+
+int rb_set_linear_solver(rb_solver *s, rb_lsetup_fn lsetup, rb_lsolve_fn lsolve)
+{
+    if (!s || (!lsetup) != (!lsolve))
+        return RB_BAD_INPUT;
+    s->lsetup = lsetup;
+    s->lsolve = lsolve;
+    return RB_OK;
 }
 
 const char *rb_strerror(int code)
@@ -417,7 +441,7 @@ static double initial_step(rb_solver *s, void *ctx, rb_rhs_fn rhs, double t, con
 }
 
 /* ------------------------------------------------------------------------ */
-/* one RODAS4 step attempt of size h from (t, x); LU of W already in s->LU.  */
+/* one RODAS4 step attempt of size h from (t, x); W already factored.       */
 /* Returns 0 (xnew and k_6 computed), 1 recoverable rhs failure,             */
 /* 2 non-finite value, -1 unrecoverable rhs failure.                         */
 /* ------------------------------------------------------------------------ */
@@ -462,7 +486,12 @@ static int rodas_stages(rb_solver *s, void *ctx, rb_rhs_fn rhs, double t, double
         if (hd != 0.0)
             for (i = 0; i < n; ++i)
                 kst[i] += hd * s->dfdt[i];
-        lu_solve(s->LU, s->piv, n, kst);
+        if (s->lsolve) {
+            if (s->lsolve(ctx, kst) != 0)
+                return 2;
+        } else {
+            lu_solve(s->LU, s->piv, n, kst);
+        }
         if (!all_finite(kst, n))
             return 2;
     }
@@ -572,7 +601,7 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
             t = tend;
             break;
         }
-        if (!have_jac) {
+        if (!have_jac && !s->lsetup) {
             rc = eval_jacobian(s, ctx, rhs, jac, t, x);
             if (rc != RB_OK) {
                 *tp = t;
@@ -608,7 +637,21 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
         s->nsteps++;
 
         /* W = I/(h*gamma) - J, factorised once for all stages */
-        {
+        if (s->lsetup) {
+            /* the caller's solver; it evaluates J (and dfdt) at the first attempt from (t, x) */
+            const int jac_ok = have_jac;
+            if (!jac_ok) {
+                memset(s->dfdt, 0, (size_t)n * sizeof(double));
+                s->njev++;
+            }
+            s->nlu++;
+            rc = s->lsetup(ctx, t, x, jac_ok, 1.0 / (h_use * RB_GAMMA), s->dfdt);
+            if (rc < 0 || (!jac_ok && !all_finite(s->dfdt, n))) {
+                *tp = t;
+                return RB_JAC_FAILED;
+            }
+            have_jac = 1;
+        } else {
             const size_t nn = (size_t)n * (size_t)n;
             const double diag = 1.0 / (h_use * RB_GAMMA);
             for (i = 0; i < (int)nn; ++i)

@@ -47,6 +47,25 @@ typedef int (*rb_rhs_fn)(void *ctx, double t, const double *x, double *f);
  * forward differences (n + 1 extra evaluations of f per Jacobian). */
 typedef int (*rb_jac_fn)(void *ctx, double t, const double *x, double *J, double *dfdt);
 
+/* Optional linear solver (rb_set_linear_solver), e.g. a sparse LU.  When set, rb_advance
+ * neither evaluates the Jacobian itself (the rb_jac_fn argument is ignored) nor forms or
+ * factors the dense iteration matrix; instead, for every step attempt from (t, x):
+ *   lsetup(ctx, t, x, jac_ok, hgamma_inv, dfdt)
+ * forms and factors W = I*hgamma_inv - J with J = df/dx(t, x), where hgamma_inv =
+ * 1/(h*gamma).  jac_ok = 0: evaluate J afresh at (t, x) and write dfdt = df/dt(t, x)
+ * (length n, zeroed before the call; it counts as a Jacobian evaluation, njev).  jac_ok = 1:
+ * (t, x) are those of the previous call (a rejected step is retried with another h), so
+ * the callback may reuse its J; dfdt must be left alone.  Every call counts as one
+ * factorisation (nlu).  Return 0 on success, > 0 when W is singular (the step is retried
+ * with a smaller h; RB_SINGULAR when h underflows), < 0 when the Jacobian evaluation
+ * failed (RB_JAC_FAILED; so does a non-finite dfdt).
+ *   lsolve(ctx, b)
+ * overwrites b (length n) with W^{-1} b using the factors of the last successful lsetup.
+ * Return 0; nonzero rejects the step like a non-finite result. */
+typedef int (*rb_lsetup_fn)(void *ctx, double t, const double *x, int jac_ok, double hgamma_inv,
+                            double *dfdt);
+typedef int (*rb_lsolve_fn)(void *ctx, double *b);
+
 enum {
     RB_OK = 0,
     RB_STEP_TOO_SMALL = 1, /* step size underflowed (error test / NaN keeps failing) */
@@ -96,6 +115,10 @@ typedef struct rb_solver {
     double *fstage;       /* n */
     double *xnew;         /* n */
     double *xprev;        /* n, last accepted state before x (roll-back if f fails there) */
+
+    /* ---- optional linear solver, set by rb_set_linear_solver (NULL: dense LU) ---- */
+    rb_lsetup_fn lsetup;
+    rb_lsolve_fn lsolve;
 } rb_solver;
 
 rb_solver *rb_create(int n);     /* NULL on allocation failure or n < 0 */
@@ -109,6 +132,17 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *t,
                double *x);
 
 const char *rb_strerror(int code);
+
+/* Use lsetup/lsolve (see rb_lsetup_fn) instead of the built-in dense LU; both NULL restores
+ * the dense LU.  Returns RB_OK, or RB_BAD_INPUT (s NULL, or only one of them given). */
+int rb_set_linear_solver(rb_solver *s, rb_lsetup_fn lsetup, rb_lsolve_fn lsolve);
+
+/* The dense LU of rb_advance, for callers that need it (e.g. as the fallback of a sparse
+ * solver): A (n*n, column-major) is overwritten by its LU factors with partial pivoting
+ * (piv: n ints).  rb_lu_factor returns 0, or 1 if a pivot is zero or not finite;
+ * rb_lu_solve overwrites b with A^{-1} b. */
+int rb_lu_factor(double *A, int *piv, int n);
+void rb_lu_solve(const double *LU, const int *piv, int n, double *b);
 
 /* The coefficients of the method exactly as used by rb_advance, in the
  * rodas.f formulation described at the top of rosenbrock.c (for tests and
