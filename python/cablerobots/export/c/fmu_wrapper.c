@@ -32,6 +32,9 @@
 #include "rosenbrock.h"
 #if USE_SPARSE_LU
 #include "sparse_lu.h"
+#ifndef CR_SLU_PIVOT_TOL /* -DCR_SLU_PIVOT_TOL=2 forces the dense fallback (tests) */
+#define CR_SLU_PIVOT_TOL SLU_PIVOT_TOL
+#endif
 #endif
 
 #define OFF_X 0
@@ -717,7 +720,7 @@ static int rb_lsetup_cb(void *ctx, double t, const double *x, int jac_ok, double
     if (nonfinite(m->lu_val, LU_NNZ)) return -1;
     for (j = 0; j < NX; j++) m->lu_val[LU_DIAG[j]] += hgamma_inv;
     m->lu_use_dense = 0;
-    if (slu_factor(&LU_PATTERN, m->lu_val, m->lu_work, SLU_PIVOT_TOL) == 0) return 0;
+    if (slu_factor(&LU_PATTERN, m->lu_val, m->lu_work, CR_SLU_PIVOT_TOL) == 0) return 0;
     /* a tiny or non-finite static pivot: this step uses the dense LU with partial pivoting */
     if (m->lu_fallbacks++ == 0)
         logmsg(m, fmi2OK, "logStatusWarning", "t = %g: sparse LU pivot too small, dense LU for this step", t);
