@@ -29,7 +29,7 @@ from .errors import InputError, SimulationError
 from .geometry import NOMINAL_PLANE_X_M, CablarGeometry
 from .trajectory import Trajectory
 
-CABLAR_MODEL = "CableRobots.Examples.CABLARHold"
+CABLAR_MODEL = "CableRobots.Robots.CABLAR"
 N_CABLES = 8
 RULES = {"paper": 1, "series": 2}
 MODES = ("me", "cs", "cosim")

@@ -7,8 +7,9 @@ import argparse
 
 def add_commands(sub: argparse._SubParsersAction) -> None:
     """Add every available study's sub-command to the parser."""
-    from . import cablar, demo, sag
+    from . import cablar, demo, regress, sag
 
     sag.add_command(sub)
     cablar.add_command(sub)
+    regress.add_command(sub)
     demo.add_command(sub)

@@ -344,9 +344,14 @@ class Translator:
                 f"der({state.name})", DERIVATIVE, unit=_der_unit(state.unit),
                 description=f"der({state.description})" if state.description else None,
                 state_index=k, index=k))
-        for key, role in (("y", ALGEBRAIC), ("w", OUTPUT)):
+        # Only the model's own outputs are FMU outputs; outputs of sub-components (a block's
+        # output connector inside the model) are local variables.
+        connectors = set(self.front.flat.get("top_level_connectors") or [])
+        for key in ("y", "w"):
             for name, entry in (dae.get(key) or {}).items():
-                self._declare_algebraic(name, entry, role if entry.get("causality") != "output" else OUTPUT)
+                top_level = "." not in name or name.split(".")[0].split("[")[0] in connectors
+                self._declare_algebraic(name, entry, OUTPUT if entry.get("causality") == "output" and top_level
+                                        else ALGEBRAIC)
         for name, entry in (dae.get("u") or {}).items():
             dims = _dims(entry)
             start = start_eval.eval(entry["start"]) if entry.get("start") is not None else arr(0.0)
