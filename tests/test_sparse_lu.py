@@ -14,7 +14,6 @@
 from __future__ import annotations
 
 import ctypes
-import functools
 import shutil
 import subprocess
 from pathlib import Path
@@ -22,7 +21,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scipy.linalg
-
 from cablerobots.export import sparsity
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -212,7 +210,7 @@ def lib(tmp_path_factory):
     out = work / "libslu.so"
     sources = [CDIR / "sparse_lu.c", CDIR / "rosenbrock.c", work / "driver.c"]
     result = subprocess.run([GCC, *WARNINGS, "-fPIC", "-shared", f"-I{CDIR}", *map(str, sources), "-lm",
-                             "-o", str(out)], capture_output=True, text=True)
+                             "-o", str(out)], check=False, capture_output=True, text=True)
     assert result.returncode == 0 and result.stderr == "", result.stderr
     dll = ctypes.CDLL(str(out))
     dll.drv_factor.argtypes = [ctypes.c_int, _ip, _ip, _ip, _ip, _dp, ctypes.c_double]
@@ -220,6 +218,14 @@ def lib(tmp_path_factory):
     dll.drv_integrate.argtypes = [ctypes.c_int, ctypes.c_int, _dp, _dp, _ip, _ip, _ip, _ip, _ip, _ip, _ip,
                                   ctypes.c_double, ctypes.c_double, _dp, _lp]
     return dll
+
+
+def test_no_global_state_or_io():
+    import re
+
+    code = re.sub(r"/\*.*?\*/", "", (CDIR / "sparse_lu.c").read_text(), flags=re.DOTALL)
+    for word in ("printf", "malloc", "calloc", "exit(", "stdio.h", "static"):
+        assert word not in code, word
 
 
 def _i32(values) -> np.ndarray:
@@ -434,12 +440,13 @@ def chain_fmus(tmp_path_factory):
                                  ("dense", "dense", [])):
         directory = work / variant
         sources = codegen.generate(ode, "MassChain", front.experiment, directory,
-                                   "{00000000-0000-0000-0000-%012d}" % len(fmus), "me_cs", mode)
+                                   f"{{00000000-0000-0000-0000-{len(fmus):012d}}}", "me_cs", mode)
         data = (directory / "model_data.h").read_text()
         assert f"#define USE_SPARSE_LU {int(mode == 'sparse')}" in data
         includes = [f"-I{fmi_headers()}", f"-I{directory}", f"-I{WRAPPER_DIR}"]
         wrapper = subprocess.run([GCC, *WARNINGS, "-fPIC", *flags, *includes, "-c", str(WRAPPER_DIR / "fmu_wrapper.c"),
-                                  "-o", str(directory / "wrapper.o")], capture_output=True, text=True)
+                                  "-o", str(directory / "wrapper.o")], check=False, capture_output=True,
+                                 text=True)
         assert wrapper.returncode == 0 and wrapper.stderr == "", wrapper.stderr
         library = directory / "MassChain.so"
         subprocess.run([GCC, "-shared", "-fPIC", "-O2", "-std=gnu99", "-fvisibility=hidden", "-DCASADI_SYMBOL_EXPORT=",

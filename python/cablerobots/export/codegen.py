@@ -232,8 +232,8 @@ def _sparse_lu_tables(lu: sparsity.SparseLU | None) -> list[str]:
         return [str(v) for v in values]
 
     return [
-        f"/* sparse LU: nnz(L+U) = {lu.nnz} of n^2 = {lu.n * lu.n}, {lu.flops} flops per factorisation "
-        f"(dense {lu.dense_flops}) */",
+        (f"/* sparse LU: nnz(L+U) = {lu.nnz} of n^2 = {lu.n * lu.n}, {lu.flops} flops per "
+         f"factorisation (dense {lu.dense_flops}) */"),
         "#define USE_SPARSE_LU 1",
         f"#define LU_NNZ {lu.nnz}",
         _c_array("int", "LU_PERM", ints(lu.perm)),

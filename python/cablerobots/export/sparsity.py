@@ -17,8 +17,8 @@ which a restoring stiffness k_vq < 0 makes larger, not smaller.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 MIN_STATES = 40  # below this the dense LU is as fast and the tables are not worth it
 MAX_FLOP_RATIO = 0.25  # use the sparse LU only if it needs less than this share of the dense flops

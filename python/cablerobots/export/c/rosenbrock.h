@@ -16,6 +16,8 @@
  *     rb_free(s);
  * After a discontinuity (e.g. new inputs that change f abruptly) call
  * rb_reset(s) so that the next rb_advance() chooses a fresh step size.
+ * A large sparse model can replace the dense LU of the iteration matrix by its own linear
+ * solver with rb_set_linear_solver(s, lsetup, lsolve) (see rb_lsetup_fn).
  */
 #ifndef CABLEROBOTS_ROSENBROCK_H
 #define CABLEROBOTS_ROSENBROCK_H
