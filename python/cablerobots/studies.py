@@ -7,9 +7,10 @@ import argparse
 
 def add_commands(sub: argparse._SubParsersAction) -> None:
     """Add every available study's sub-command to the parser."""
-    from . import cablar, demo, regress, sag
+    from . import bench, cablar, demo, regress, sag
 
     sag.add_command(sub)
     cablar.add_command(sub)
     regress.add_command(sub)
+    bench.add_command(sub)
     demo.add_command(sub)
