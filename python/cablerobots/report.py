@@ -49,7 +49,8 @@ def _cablar_section(runs: dict[str, dict], dirs: dict[str, Path], root: Path) ->
         "",
         "x is relative to the pulley plane x = 0.4 m (the platform's nominal plane).",
         "",
-        "| run | max \\|x dev.\\| (cm) | max yz error (cm) | max \\|orient.\\| (deg) | tensions (N) | slack events | wall (s) | real-time factor |",
+        "| run | max \\|x dev.\\| (cm) | max yz error (cm) | max \\|orient.\\| (deg) | tensions (N) "
+        "| slack events | wall (s) | real-time factor |",
         "|---|---:|---:|---:|---|---:|---:|---:|",
     ]
     for name, s in runs.items():
