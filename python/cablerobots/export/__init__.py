@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 import hashlib
+import tempfile
 import time
 import zipfile
 from contextlib import contextmanager
@@ -147,14 +148,19 @@ def export_fmu_report(
 
 @contextmanager
 def _build_lock(target: Path) -> Iterator[None]:
-    """An exclusive lock per FMU file (POSIX flock; a no-op where that is unavailable)."""
+    """An exclusive lock per FMU file (POSIX flock; a no-op where that is unavailable).
+
+    The lock file lives in the temporary directory, not beside the FMU, so a failed export
+    leaves nothing in the output folder."""
     try:
         import fcntl
     except ImportError:  # pragma: no cover - not POSIX
         yield
         return
-    target.parent.mkdir(parents=True, exist_ok=True)
-    with open(target.with_name(f".{target.name}.lock"), "w") as handle:
+    folder = Path(tempfile.gettempdir()) / "cablerobots-locks"
+    folder.mkdir(exist_ok=True)
+    key = hashlib.sha1(str(target.resolve()).encode()).hexdigest()[:16]
+    with open(folder / f"{key}.lock", "w") as handle:
         fcntl.flock(handle, fcntl.LOCK_EX)
         try:
             yield

@@ -13,6 +13,7 @@ and the symbolic functions the C code is generated from:
 
 from __future__ import annotations
 
+import itertools
 import re
 from dataclasses import dataclass, field
 from typing import Any
@@ -440,10 +441,27 @@ class Translator:
 
     def _model_equations(self) -> list[blt.Equation]:
         self._eval = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources, der=self._der)
-        equations: list[blt.Equation] = []
-        for eq in self.dae.get("f_x") or []:
-            equations += self._scalar_equations(eq, self._eval)
-        return equations
+        return self._equations(self.dae.get("f_x") or [], self.dae.get("structured_equations") or [],
+                               self._eval)
+
+    def _equations(self, entries: list, structured: list, evaluator: Evaluator) -> list[blt.Equation]:
+        """Scalar equations of a DAE equation list. rumoca leaves the interior iterations of
+        some for-equations unmaterialised (their entries read `der(x[i]) - 0.0`) and keeps the
+        loop body as a template: those entries are rebuilt from the template."""
+        templated = _unrolled_templates(structured)
+        base = evaluator.scope
+        out: list[blt.Equation] = []
+        try:
+            for index, eq in enumerate(entries):
+                if index in templated:
+                    body, binders = templated[index]
+                    evaluator.scope = base.with_locals({k: arr(v) for k, v in binders.items()})
+                    eq = {"rhs": body, "origin": eq.get("origin", "for-equation")}
+                out += self._scalar_equations(eq, evaluator)
+                evaluator.scope = base
+        finally:
+            evaluator.scope = base
+        return out
 
     def _scalar_equations(self, eq: dict, evaluator: Evaluator) -> list[blt.Equation]:
         origin = eq.get("origin", "equation")
@@ -519,9 +537,8 @@ class Translator:
             return ca.SX(0, 1)
         evaluator = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources, der=self._init_der)
         state_names = [v.name for v in self.variables if v.role == STATE]
-        index_of_state = {n: i for i, n in enumerate(state_names)}
-        user_equations: list[blt.Equation] = []
         fixed: set[int] = set()
+        user_entries = []
         for eq in self.dae.get("initial_equations") or []:
             origin = eq.get("origin", "")
             if origin.startswith("fixed start initialization for "):
@@ -529,8 +546,14 @@ class Translator:
                 first, dims = self.x_base.get(base, (None, None))
                 if first is not None:
                     fixed.update(range(first, first + int(np.prod(dims or [1]))))
+                    user_entries.append(None)  # keeps the positions the templates refer to
                     continue
-            user_equations += self._scalar_equations(eq, evaluator)
+            user_entries.append(eq)
+        templated = _unrolled_templates(self.dae.get("initial_structured_equations") or [])
+        user_equations = self._equations(
+            [e if e is not None or i in templated else {"rhs": {"Literal": {"value": {"Real": 0.0}}}}
+             for i, e in enumerate(user_entries)],
+            self.dae.get("initial_structured_equations") or [], evaluator)
         # Unknowns of the initial system: states, derivatives, algebraics.
         unknowns = self.x_syms + self.xd_syms + self.z_syms
         start_eq = [blt.Equation(self.x_syms[i] - self.xs_syms[i], f"start value of {state_names[i]}", "start")
@@ -604,6 +627,32 @@ def translate(front: FrontEndResult) -> OdeModel:
 
 
 # -- helpers -------------------------------------------------------------------------------
+def _unrolled_templates(structured: list) -> dict[int, tuple[dict, dict[str, int]]]:
+    """For the for-equations rumoca did not materialise: equation index -> (template body,
+    binder values). Every iteration is rebuilt from the template, materialised or not."""
+    out: dict[int, tuple[dict, dict[str, int]]] = {}
+    for item in structured:
+        if item.get("interiors_materialized", True):
+            continue
+        binders = item["domain"]["binders"]
+        names = [b.get("display_name") for b in binders]
+        ranges = [range(int(b["lower"]), int(b["upper"]) + (1 if int(b.get("step", 1)) > 0 else -1),
+                        int(b.get("step", 1))) for b in binders]
+        body = item["template"]["body"]
+        counts = item["equation_counts"]
+        index = int(item["first_equation_index"])
+        for k, values in enumerate(itertools.product(*ranges)):
+            if k >= len(counts) or counts[k] != len(body):
+                raise UnsupportedConstructError(
+                    f"unsupported Modelica construct: a for-equation rumoca 0.9.13 left partly unrolled "
+                    f"({item.get('origin', '?')}): iteration {k + 1} has {counts[k] if k < len(counts) else 0} "
+                    f"equations, its template {len(body)}")
+            for j, node in enumerate(body):
+                out[index + j] = (node, dict(zip(names, values)))
+            index += counts[k]
+    return out
+
+
 def _base_types(flat: dict) -> dict[str, str]:
     """Real, Integer or Boolean for every flat variable (type aliases resolved)."""
     names = flat.get("variable_type_names", {})
