@@ -9,14 +9,15 @@
 from __future__ import annotations
 
 import hashlib
+import re
 import tempfile
 import time
 import zipfile
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-import re
-from typing import Any, Callable, Iterator, Mapping
+from typing import Any
 
 from ..errors import BackendUnavailableError, InputError
 from . import openmodelica

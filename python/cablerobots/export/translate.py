@@ -192,7 +192,8 @@ class Translator:
                 if key == "m" and name:
                     what = f"time-varying {self.types.get(name, 'discrete')} variable"
                 raise UnsupportedConstructError(
-                    f"unsupported Modelica construct: {what} ({name}, {self.where(first) if isinstance(first, dict) else '?'}); "
+                    f"unsupported Modelica construct: {what} "
+                    f"({name}, {self.where(first) if isinstance(first, dict) else '?'}); "
                     "the builtin backend handles continuous-time models only"
                 )
         for action in dae.get("event_actions") or []:
@@ -391,7 +392,8 @@ class Translator:
         for name, entry, _ in states:
             if self.types.get(name, "Real") != "Real":
                 raise UnsupportedConstructError(
-                    f"unsupported Modelica construct: der() of {self.types[name]} variable {name} ({self.where(entry)})")
+                    f"unsupported Modelica construct: der() of {self.types[name]} variable {name} "
+                    f"({self.where(entry)})")
 
     def _declare_algebraic(self, name: str, entry: dict, role: str) -> None:
         dims = _dims(entry)
