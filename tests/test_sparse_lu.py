@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scipy.linalg
+
 from cablerobots.export import sparsity
 
 ROOT = Path(__file__).resolve().parents[1]
