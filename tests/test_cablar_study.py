@@ -93,9 +93,9 @@ def test_closed_loop_cosimulation_at_1khz(tmp_path):
 def test_series_rule_is_stiffer_than_the_papers(short_trajectory, runs, tmp_path):
     """Eq. (8) makes the cable (nElm+1)^2 = 36 times softer: the platform deviates more."""
     results, _ = runs
-    series = cablar.run(short_trajectory, rule="series", mode="me", out=tmp_path, fmu_dir=fmu_dir(),
+    series = cablar.run(short_trajectory, rule="series", mode="cs", out=tmp_path, fmu_dir=fmu_dir(),
                         progress=False)
-    paper = results["me"].summary
+    paper = results["cs"].summary
     assert series.summary["max_abs_yz_tracking_error_m"] < paper["max_abs_yz_tracking_error_m"]
     assert series.summary["max_abs_orientation_deg"] < paper["max_abs_orientation_deg"]
 
