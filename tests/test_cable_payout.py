@@ -37,14 +37,7 @@ def _pay_out_and_in():
     return np.r_[0.0, HOLD + s], np.r_[0.0, 0.15 * np.sin(np.pi * s) * np.sin(np.pi * s / 2)]
 
 
-USE_DENSITY = [
-    pytest.param(False, id="mSpec"),
-    pytest.param(True, id="rho", marks=pytest.mark.xfail(strict=True, reason=(
-        "exporter bug: a dotted export modifier ({'cable.useDensity': True}) becomes "
-        "`extends PayOut(cable.useDensity = true)` in the generated wrapper class, and rumoca "
-        "0.9.13 silently drops dotted modifications in an extends clause (the nested form "
-        "`cable(useDensity = true)` works): the FMU keeps useDensity = false, m/l = mSpec"))),
-]
+USE_DENSITY = [pytest.param(False, id="mSpec"), pytest.param(True, id="rho")]
 
 
 @pytest.mark.parametrize("mode", MODES)
@@ -112,20 +105,15 @@ STEADY_STOP = 1.2
 
 def _steady_pay_out():
     """Hold for 0.4 s, accelerate smoothly (velocity V·(1 - cos(π·s/RAMP))/2) over RAMP, then
-    pay out at the constant speed V."""
+    pay out at the constant speed V. Returns time, deltaCable and its rate (the winch speed)."""
     t = np.linspace(0, STEADY_STOP, 241)
     s = np.clip(t - 0.4, 0, None)
     delta = np.where(s < RAMP, V_PAY / 2 * (s - RAMP / np.pi * np.sin(np.pi * s / RAMP)),
                      V_PAY / 2 * RAMP + V_PAY * (s - RAMP))
-    return t, delta
+    rate = np.where(s < RAMP, V_PAY / 2 * (1 - np.cos(np.pi * s / RAMP)), V_PAY)
+    return t, delta, rate
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "Modelica model: AxialSpringDamper damps d|r_b - r_a|/dt (stretchRate = e·(vb - va)), not "
-    "the stretch rate d(length - lRest)/dt of its documentation (T = max(0, c·s + d·ds/dt)); "
-    "while the winch pays out at v every spring's damper adds d·v/(nElm+1), so the elastic "
-    "stretch falls short by dAxial·v/k_elm (0.19 mm of 0.33 mm here). Fixing it needs the "
-    "rest-length rate (the winch speed) as an input through the Cables layer"))
 @pytest.mark.parametrize("mode", MODES)
 def test_steady_pay_out_keeps_the_static_stretch(cable_fmus, mode):
     """Paying out at a constant speed, the load moves at a constant velocity: the forces on it
@@ -136,10 +124,10 @@ def test_steady_pay_out_keeps_the_static_stretch(cable_fmus, mode):
 
     p = PAYOUT
     fmu = cable_fmus.fmu("PayOut", nElm=N)
-    t_in, delta_in = _steady_pay_out()
+    t_in, delta_in, rate_in = _steady_pay_out()
     df = cable_fmus.simulate(fmu, mode, stop_time=STEADY_STOP, start_values=_start(),
                              outputs=["zLoad", "l"],
-                             inputs=input_signal(t_in, {"deltaCable": delta_in}),
+                             inputs=input_signal(t_in, {"deltaCable": delta_in, "deltaCableRate": rate_in}),
                              output_interval=0.005, relative_tolerance=1e-9)
     t = df["time"].to_numpy()
     steady = t >= 1.0  # 0.3 s of constant speed: the ramp's transient has decayed

@@ -108,8 +108,10 @@ def run_open_loop(fmu: Path, trajectory: Trajectory, commands, mode: str, progre
     """ME or CS with the feed-forward commands as the input signal."""
     from .fmu import input_signal, simulate
 
-    signal = input_signal(commands.time_s, {f"lCmd[{i + 1}]": commands.commanded_lengths_m[:, i]
-                                            for i in range(N_CABLES)})
+    rates = np.gradient(commands.commanded_lengths_m, commands.time_s, axis=0)
+    columns = {f"lCmd[{i + 1}]": commands.commanded_lengths_m[:, i] for i in range(N_CABLES)}
+    columns.update({f"lCmdRate[{i + 1}]": rates[:, i] for i in range(N_CABLES)})
+    signal = input_signal(commands.time_s, columns)
     bar, update = _progress_bar(trajectory.total_duration_s, f"CABLAR {mode}") if progress else (None, None)
     try:
         return simulate(fmu, mode, stop_time=trajectory.total_duration_s, start_values=_start_values(trajectory),
@@ -158,6 +160,7 @@ def run_cosim(fmu: Path, trajectory: Trajectory, commands, progress: bool = True
     outputs = _output_names()
     out_refs = [vr[n] for n in outputs]
     in_refs = [vr[f"lCmd[{i + 1}]"] for i in range(N_CABLES)]
+    rate_refs = [vr[f"lCmdRate[{i + 1}]"] for i in range(N_CABLES)]
     pose_refs = [vr[n] for n in outputs[:6]]
     stop = trajectory.total_duration_s
     n_steps = int(round(stop / step_s))
@@ -174,6 +177,7 @@ def run_cosim(fmu: Path, trajectory: Trajectory, commands, progress: bool = True
         starts = _start_values(trajectory)
         slave.setReal([vr[n] for n in starts], list(starts.values()))
         slave.setReal(in_refs, list(feedforward[0]))
+        previous = feedforward[0]
         slave.enterInitializationMode()
         slave.exitInitializationMode()
         rows.append([0.0] + list(slave.getReal(out_refs)))
@@ -184,6 +188,8 @@ def run_cosim(fmu: Path, trajectory: Trajectory, commands, progress: bool = True
             state = inverse_kinematics(desired.position_m[k], desired.rpy_rad[k], geometry)
             command = feedforward[k + 1] + controller.correction(state.structure_matrix, target - pose, step_s)
             slave.setReal(in_refs, list(command))
+            slave.setReal(rate_refs, list((command - previous) / step_s))  # the winch speed over this step
+            previous = command
             try:
                 slave.doStep(currentCommunicationPoint=times[k], communicationStepSize=step_s)
             except Exception as err:  # fmpy raises plain Exceptions for FMI errors

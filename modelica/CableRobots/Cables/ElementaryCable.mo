@@ -18,6 +18,7 @@ model ElementaryCable "Step 1: one cable element: lumped mass, pull-only axial s
   CableRobots.Interfaces.VelocityOutput vb "Velocity of the mass";
   CableRobots.Interfaces.VelocityOutput vaOut "Velocity of frame_a passed on";
   CableRobots.Interfaces.RealInput deltaL(unit = "m") "Change of the unstretched length (the paper's prismaticCable/moveCable)";
+  CableRobots.Interfaces.RealInput deltaLRate(unit = "m/s") "Rate of deltaL";
   CableRobots.Interfaces.RealInput mElm(unit = "kg") "Mass of the element";
   CableRobots.Interfaces.RealInput cElm(unit = "N/m") "Axial stiffness of the element";
   CableRobots.Interfaces.RealInput dElm(unit = "N.s/m") "Axial damping of the element";
@@ -26,6 +27,7 @@ model ElementaryCable "Step 1: one cable element: lumped mass, pull-only axial s
   CableRobots.Components.PointMass mass(r_start = r_start, g = g, dDrag = dDrag) "The paper's body m";
 equation
   spring.lRest = lElm0 + deltaL;
+  spring.lRestRate = deltaLRate;
   spring.c = cElm;
   spring.d = dElm;
   mass.m = mElm;

@@ -27,6 +27,7 @@ model ExtensibleCable "Step 3: extensible cable with variable length, mass and s
   CableRobots.Interfaces.VelocityInput va "Velocity of frame_a";
   CableRobots.Interfaces.VelocityInput vb "Velocity of frame_b";
   CableRobots.Interfaces.RealInput deltaCable(unit = "m") "Change of the cable length (from the winch)";
+  CableRobots.Interfaces.RealInput deltaCableRate(unit = "m/s") "Rate of deltaCable, the winch speed (0 for a constant length)";
   CableRobots.Interfaces.RealOutput l(unit = "m") "Cable length l0 + deltaCable";
   CableRobots.Interfaces.RealOutput k(unit = "N/m") "Total cable stiffness E*A/l, eq. (7)";
   CableRobots.Interfaces.RealOutput m(unit = "kg") "Cable mass, eq. (9) or (11)";
@@ -61,6 +62,7 @@ equation
   mElm = m/nElm;
   dElm = if variableDamping then dAxial*l/l0 else dAxial;
   cable.deltaCable = deltaCable;
+  cable.deltaCableRate = deltaCableRate;
   cable.mElm = mElm;
   cable.cstiff = kElm;
   cable.dAxial = dElm;
@@ -73,7 +75,8 @@ equation
     Text(extent = {{-100, 60}, {100, 20}}, textString = "%name")}),
     Documentation(info = "<html>
 <p>Step 3 of the paper: the cable with the parameter dialog of its Figure 4 (groups General, Physical
-properties, Coordinates). The winch acts through <code>deltaCable</code> = &Delta;l; with l = l0 + &Delta;l:</p>
+properties, Coordinates). The winch acts through <code>deltaCable</code> = &Delta;l and its rate
+<code>deltaCableRate</code> (the axial dampers act on the stretch, not on cable paid out); with l = l0 + &Delta;l:</p>
 <pre>
   k_total = E&middot;A / l                     (7)
   k_elm   = k_total / (nElm + 1)             (8)   stiffnessRule = 1 (paper)

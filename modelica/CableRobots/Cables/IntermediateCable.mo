@@ -17,6 +17,7 @@ model IntermediateCable "Step 2: a chain of nElm elementary cables plus the extr
   CableRobots.Interfaces.VelocityInput va "Velocity of frame_a";
   CableRobots.Interfaces.VelocityInput vb "Velocity of frame_b";
   CableRobots.Interfaces.RealInput deltaCable(unit = "m") "Change of the whole cable's unstretched length";
+  CableRobots.Interfaces.RealInput deltaCableRate(unit = "m/s") "Rate of deltaCable (the winch speed)";
   CableRobots.Interfaces.RealInput mElm(unit = "kg") "Mass of each element";
   CableRobots.Interfaces.RealInput cstiff(unit = "N/m") "Stiffness of each of the nElm+1 springs";
   CableRobots.Interfaces.RealInput dAxial(unit = "N.s/m") "Axial damping of each spring";
@@ -36,11 +37,13 @@ model IntermediateCable "Step 2: a chain of nElm elementary cables plus the extr
 equation
   for i in 1:nElm loop
     elm[i].deltaL = deltaCable/(nElm + 1);
+    elm[i].deltaLRate = deltaCableRate/(nElm + 1);
     elm[i].mElm = mElm;
     elm[i].cElm = cstiff;
     elm[i].dElm = dAxial;
   end for;
   springDamperParallel.lRest = lRest0 + deltaCable/(nElm + 1);
+  springDamperParallel.lRestRate = deltaCableRate/(nElm + 1);
   springDamperParallel.c = cstiff;
   springDamperParallel.d = dAxial;
   T = springDamperParallel.T;

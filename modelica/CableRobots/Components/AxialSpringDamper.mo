@@ -12,9 +12,10 @@ model AxialSpringDamper "Cable segment: a spring-damper along the line between t
   CableRobots.Interfaces.RealInput c(unit = "N/m") "Axial stiffness";
   CableRobots.Interfaces.RealInput lRest(unit = "m") "Unstretched length";
   CableRobots.Interfaces.RealInput d(unit = "N.s/m") "Axial damping constant";
+  CableRobots.Interfaces.RealInput lRestRate(unit = "m/s") "Rate of change of the unstretched length (the winch speed share)";
   Types.Length length "Distance between the points";
   Types.Length stretch "length - lRest (negative when slack)";
-  Types.Velocity stretchRate "Rate of change of the length";
+  Types.Velocity stretchRate "Rate of change of the stretch";
   Types.Force T "Tension (zero when slack)";
   Real e[3](each unit = "1") "Unit vector from frame_a to frame_b";
   Real taut(unit = "1") "Smooth 0 (slack) to 1 (taut) switch";
@@ -26,7 +27,8 @@ equation
   length = sqrt((frame_b.r - frame_a.r)*(frame_b.r - frame_a.r) + lEps^2);
   e = (frame_b.r - frame_a.r)/length;
   stretch = length - lRest;
-  stretchRate = e*(vb.v - va.v);
+  // The damper acts on the elastic part only: paying cable in or out is not a deformation.
+  stretchRate = e*(vb.v - va.v) - lRestRate;
   // Smooth max(0, .) of width fSmooth: C-infinity for the stiff solver, zero force when slack.
   taut = 0.5*(1 + c*stretch/sqrt((c*stretch)^2 + fSmooth^2));
   fElastic = 0.5*(c*stretch + sqrt((c*stretch)^2 + fSmooth^2));
@@ -40,7 +42,8 @@ equation
     {10, -20}, {30, 20}, {50, -20}, {60, 0}, {100, 0}})}),
     Documentation(info = "<html>
 <p>Tension T = max(0, c&middot;s + d&middot;ds/dt) with stretch s = |r<sub>b</sub>-r<sub>a</sub>| - l<sub>rest</sub>,
-pulling the two points together. The max and the slack/taut switch of the damping are smoothed over
+pulling the two points together. The stretch rate is d|r<sub>b</sub>-r<sub>a</sub>|/dt minus the input
+<code>lRestRate</code>: a rest length that changes (cable paid out by a winch) does not load the damper. The max and the slack/taut switch of the damping are smoothed over
 a force width <code>fSmooth</code> (1 mN by default), so the force is infinitely differentiable, exactly
 continuous and practically zero for a slack segment (below 1e-9 N once slack by more than a few
 fSmooth/c). With <code>tensionDependentDamping</code> the damping constant falls with tension,

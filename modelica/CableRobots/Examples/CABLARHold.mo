@@ -13,6 +13,7 @@ protected
 equation
   // Unstretched lengths that carry T0 over the start geometry: L = l*(1 + T*factor/(E*A)).
   robot.lCmd = {robot.l0[i]/(1 + T0[i]*stretchFactor/(robot.E*robot.cable[i].A)) for i in 1:8};
+  robot.lCmdRate = zeros(8);
   r = robot.r;
   rpy = robot.rpy;
   T = robot.T;

@@ -19,6 +19,7 @@ model CableDrop "A load hanging on a vertical cable, released from the unstretch
   output Types.Force tension "Cable tension at the load";
 equation
   cable.deltaCable = 0;
+  cable.deltaCableRate = 0;
   zLoad = load.frame.r[3];
   tension = cable.T;
   connect(top.frame, cable.frame_a);

@@ -8,6 +8,7 @@ model PayOut "A winch pays out cable under a hanging load: length, mass and stif
   parameter Types.TranslationalDampingConstant dAxial = 10 "Axial damping constant (Table 3)";
   parameter Types.LinearDensity mSpec = 0.012 "Specific mass of the cable";
   input Types.Length deltaCable(start = 0) "Cable paid out by the winch";
+  input Types.Velocity deltaCableRate(start = 0) "Winch speed: the rate of deltaCable";
   CableRobots.Components.Fixed top(r = {0, 0, L}) "Pulley";
   CableRobots.Cables.ExtensibleCable cable(nElm = nElm, l0 = L, mSpec = mSpec, dAxial = dAxial,
     bB = {0, 0, L}, rB_0 = {0, 0, 0}, pP = {0, 0, 0}, stiffnessRule = stiffnessRule) "The cable";
@@ -19,6 +20,7 @@ model PayOut "A winch pays out cable under a hanging load: length, mass and stif
   output Types.Position zLoad "Height of the load";
 equation
   cable.deltaCable = deltaCable;
+  cable.deltaCableRate = deltaCableRate;
   l = cable.l;
   k = cable.k;
   m = cable.m;

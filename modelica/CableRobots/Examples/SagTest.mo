@@ -24,6 +24,7 @@ model SagTest "Static sag of a horizontal cable under a dead weight (the paper's
   output Types.Position xEnd "Position of the free end";
 equation
   cable.deltaCable = 0;
+  cable.deltaCableRate = 0;
   // Mid-span: the middle mass for odd nElm, the mean of the two middle masses for even nElm.
   sag = fixed.r[3] + (slider.frame.r[3] - fixed.r[3])*((cable.cable.elm[iLeft].frame_b.r[1] + cable.cable.elm[iRight].frame_b.r[1])/2 - fixed.r[1])/(slider.frame.r[1] - fixed.r[1])
     - (cable.cable.elm[iLeft].frame_b.r[3] + cable.cable.elm[iRight].frame_b.r[3])/2;

@@ -27,6 +27,7 @@ model CABLAR "Planar 8-cable robot CABLAR (Tables 1 and 2 of the paper) driven b
   final parameter Types.Length l0[8] = {sqrt((bB[i, :] - rB_0 - pP0[i, :])*(bB[i, :] - rB_0 - pP0[i, :])) for i in 1:8}
     "Initial cable lengths: the distances from the pulleys to the attachment points at the start";
   input Types.Length lCmd[8](start = l0) "Commanded (unstretched) cable lengths from the winches";
+  input Types.Velocity lCmdRate[8](each start = 0) "Winch speeds: the rates of lCmd";
   CableRobots.Components.Fixed pulley[8](r = bB) "Pulley exits";
   CableRobots.Cables.ExtensibleCable cable[8](
     each nElm = nElm, l0 = l0, each mSpec = mSpec, each diam = diam, each E = E, each dAxial = dAxial,
@@ -42,6 +43,7 @@ model CABLAR "Planar 8-cable robot CABLAR (Tables 1 and 2 of the paper) driven b
 equation
   for i in 1:8 loop
     cable[i].deltaCable = lCmd[i] - l0[i];
+    cable[i].deltaCableRate = lCmdRate[i];
     connect(pulley[i].frame, cable[i].frame_a);
     connect(pulley[i].v, cable[i].va);
     connect(cable[i].frame_b, platform.frame[i]);

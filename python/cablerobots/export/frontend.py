@@ -136,12 +136,35 @@ def modelica_value(value: Any) -> str:
 WRAPPER = "CableRobotsExport__"
 
 
+def _modification(modifiers: dict[str, Any]) -> str:
+    """Modifier text with dotted names nested: {"cable.nElm": 3} -> "cable(nElm = 3)".
+    (rumoca 0.9.13 silently drops a dotted name in an extends modification.)"""
+    tree: dict[str, Any] = {}
+    for name, value in modifiers.items():
+        node = tree
+        *path, last = name.split(".")
+        for part in path:
+            child = node.setdefault(part, {})
+            if not isinstance(child, dict):
+                raise InputError(f"modifier {name!r} conflicts with a value given for {part!r}")
+            node = child
+        if isinstance(node.get(last), dict):
+            raise InputError(f"modifier {name!r} conflicts with modifiers of its components")
+        node[last] = value
+
+    def text(node: dict[str, Any]) -> str:
+        return ", ".join(f"{k}({text(v)})" if isinstance(v, dict) else f"{k} = {modelica_value(v)}"
+                         for k, v in node.items())
+
+    return text(tree)
+
+
 def wrapper_source(model: str, modifiers: dict[str, Any], within: str | None) -> tuple[str, str]:
     """A class extending ``model`` with ``modifiers``: (its full name, its source)."""
     for name in modifiers:
         if not re.fullmatch(r"[A-Za-z_]\w*(\.[A-Za-z_]\w*)*", name):
             raise InputError(f"modifier name {name!r} is not a Modelica component name")
-    args = ", ".join(f"{k} = {modelica_value(v)}" for k, v in modifiers.items())
+    args = _modification(modifiers)
     short = WRAPPER + model.split(".")[-1]
     head = f"within {within};\n" if within else ""
     text = f"{head}model {short}\n  extends {model}({args});\nend {short};\n"
