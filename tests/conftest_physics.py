@@ -21,14 +21,12 @@ Pytest only loads ``conftest.py`` by itself; the test modules import the fixture
 
 from __future__ import annotations
 
-import fcntl
 import os
-from collections.abc import Mapping
-from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import _freeze
 
 G = 9.81  # the library's default gravity, |g| of {0, 0, -9.81}
 PACKAGE = "CableRobots.Examples"
@@ -45,27 +43,6 @@ def area(diam: float = DIAM) -> float:
 # ---------------------------------------------------------------------------------------------
 # FMU export and simulation cache
 # ---------------------------------------------------------------------------------------------
-
-def _freeze(value):
-    if isinstance(value, Mapping):
-        return tuple(sorted((k, _freeze(v)) for k, v in value.items()))
-    if isinstance(value, np.ndarray):
-        return (value.dtype.str, value.shape, value.tobytes())
-    if isinstance(value, (list, tuple)):
-        return tuple(_freeze(v) for v in value)
-    return value
-
-
-@contextmanager
-def _file_lock(path: Path):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "w") as handle:
-        fcntl.flock(handle, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(handle, fcntl.LOCK_UN)
-
 
 class CableFmus:
     """Exports example models once per session (shared by xdist workers) and caches runs."""
@@ -86,9 +63,9 @@ class CableFmus:
         if key not in self._fmus:
             name = fmu_name(full, modifiers)[: -len(".fmu")]
             try:
-                with _file_lock(self.root / f"{name}.lock"):
-                    self._fmus[key] = ensure_fmu(default_library(), full, self.root / name,
-                                                 backend="builtin", modifiers=modifiers)
+                # ensure_fmu locks per FMU: the workers build each FMU once between them
+                self._fmus[key] = ensure_fmu(default_library(), full, self.root / name,
+                                             backend="builtin", modifiers=modifiers)
             except CableRobotsError as err:  # reported by every test of this FMU, exported once
                 self._fmus[key] = err
         found = self._fmus[key]
