@@ -6,11 +6,12 @@ import math
 
 import numpy as np
 import pytest
+from scipy.linalg import expm
+
 from cablerobots import tables
 from cablerobots.errors import InputError
 from cablerobots.geometry import CablarGeometry, rotation_from_rpy
 from cablerobots.kinematics import cable_lengths, inverse_kinematics, length_jacobian_rpy
-from scipy.linalg import expm
 
 CABLAR = CablarGeometry()
 POSES = [

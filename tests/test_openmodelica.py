@@ -7,9 +7,10 @@ import shutil
 from pathlib import Path
 
 import pytest
+from conftest import MODELS_DIR
+
 from cablerobots.errors import BackendUnavailableError
 from cablerobots.export import openmodelica, resolve_backend
-from conftest import MODELS_DIR
 
 HAS_OMC = openmodelica.available()
 
@@ -63,6 +64,7 @@ def test_auto_backend_picks_builtin_without_omc():
 @pytest.mark.skipif(not HAS_OMC, reason="omc not installed")
 def test_openmodelica_export_simulates_like_the_closed_form(tmp_path):
     import numpy as np
+
     from cablerobots.export import export_fmu
     from cablerobots.fmu import simulate
 

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from cablerobots import tables
 
 PAPER_TEXT = Path("/work/shared/paper/othman2018-dynamic-cable-model.txt")

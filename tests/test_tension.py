@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.optimize import Bounds, LinearConstraint, minimize
+
 from cablerobots import tables
 from cablerobots.errors import InputError
 from cablerobots.geometry import CablarGeometry, rotation_from_rpy
 from cablerobots.kinematics import inverse_kinematics
 from cablerobots.tension import distribute_tensions, required_wrench, solve_tensions
-from scipy.optimize import Bounds, LinearConstraint, minimize
 
 CABLAR = CablarGeometry()
 TABLE4_WORLD = CABLAR.world_from_table(tables.trajectory_points())

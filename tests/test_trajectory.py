@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from cablerobots import tables
 from cablerobots.errors import InputError
 from cablerobots.trajectory import (

@@ -8,6 +8,7 @@ import subprocess
 import sys
 
 import pytest
+
 from cablerobots.errors import ExportError, InputError, UnsupportedConstructError
 
 # name -> (source, error class, words the message must name, line of the construct)

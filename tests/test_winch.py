@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from cablerobots import tables
 from cablerobots.errors import InputError
 from cablerobots.kinematics import cable_lengths

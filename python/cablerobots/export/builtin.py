@@ -6,8 +6,8 @@ import hashlib
 import tempfile
 import time
 import uuid
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 from . import ExportReport
 from .build import compile_shared_library, pack_fmu

@@ -17,8 +17,18 @@ import numpy as np
 from .. import __version__
 from . import sparsity
 from .frontend import RUMOCA_VERSION, Experiment
-from .translate import (ALGEBRAIC, CALCULATED, CONSTANT, DERIVATIVE, INPUT, OUTPUT, PARAMETER, STATE,
-                        OdeModel, ScalarVariable)
+from .translate import (
+    ALGEBRAIC,
+    CALCULATED,
+    CONSTANT,
+    DERIVATIVE,
+    INPUT,
+    OUTPUT,
+    PARAMETER,
+    STATE,
+    OdeModel,
+    ScalarVariable,
+)
 
 # Value references index one array: [ x | der(x) | z | u | p | cp | constants ].
 LAYOUT = (STATE, DERIVATIVE, "z", INPUT, PARAMETER, CALCULATED, CONSTANT)
@@ -285,7 +295,8 @@ def _model_description(model: OdeModel, variables: list[ScalarVariable], identif
         + _attr("modelName", model.name)
         + _attr("guid", guid)
         + _attr("description", model.description or None)
-        + _attr("generationTool", f"CableRobots {__version__} builtin exporter (rumoca {RUMOCA_VERSION}, CasADi {ca.__version__})")
+        + _attr("generationTool",
+                f"CableRobots {__version__} builtin exporter (rumoca {RUMOCA_VERSION}, CasADi {ca.__version__})")
         + _attr("variableNamingConvention", "structured")
         + _attr("numberOfEventIndicators", "0")
         + ">"

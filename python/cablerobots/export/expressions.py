@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -141,7 +142,7 @@ class Scope:
             return self.local[name]
         return self._lookup(name)
 
-    def with_locals(self, extra: dict) -> "Scope":
+    def with_locals(self, extra: dict) -> Scope:
         """A new scope: these locals on top of a copy of the current ones."""
         return Scope(self._lookup, {**self.local, **extra})
 
@@ -192,7 +193,7 @@ class Evaluator:
             return value.items[0]
         return value
 
-    def eval_multi(self, node: Any, scope: Scope | None = None) -> "Array | TupleValue":
+    def eval_multi(self, node: Any, scope: Scope | None = None) -> Array | TupleValue:
         """Like :meth:`eval`, but keeps all outputs of a function call (for tuple equations)."""
         scope = scope or self.scope
         if node is None:
