@@ -121,13 +121,11 @@ def _fmpy_input_fixes(mode: str, interpolate: bool):
         simulation.Input, sundials.CVodeSolver = base_input, base_solver
 
 
-def _check_start_values(fmu: Path, start_values: Mapping[str, float]) -> None:
+def _check_start_values(fmu: Path, md, start_values: Mapping[str, float]) -> None:
     """fmpy (with validate=False) silently skips start values it cannot set; refuse them."""
     if not start_values:
         return
-    from fmpy import read_model_description
-
-    found = {v.name: v for v in read_model_description(str(fmu)).modelVariables}
+    found = {v.name: v for v in md.modelVariables}
     for name in start_values:
         v = found.get(name)
         if v is None:
@@ -138,11 +136,8 @@ def _check_start_values(fmu: Path, start_values: Mapping[str, float]) -> None:
                              f"{v.variability} variable of {fmu.name} (initial={v.initial})")
 
 
-def _can_interpolate_inputs(fmu: Path) -> bool:
-    from fmpy import read_model_description
-
-    cs = read_model_description(str(fmu)).coSimulation
-    return bool(cs and cs.canInterpolateInputs)
+def _can_interpolate_inputs(md) -> bool:
+    return bool(md.coSimulation and md.coSimulation.canInterpolateInputs)
 
 
 def simulate(
@@ -162,7 +157,7 @@ def simulate(
     ``outputs`` defaults to the FMU's outputs; ``inputs`` is a structured array as made by
     :func:`input_signal`; ``progress`` is called with the simulation time at every output.
     """
-    from fmpy import simulate_fmu
+    from fmpy import read_model_description, simulate_fmu
 
     if mode not in MODES:
         raise InputError(f"unknown simulation mode {mode!r} (choose me or cs)")
@@ -172,11 +167,12 @@ def simulate(
     for name, value in (start_values or {}).items():
         if not np.isfinite(float(value)):
             raise InputError(f"start value of {name} is not finite: {value}")
-    _check_start_values(fmu, start_values or {})
+    md = read_model_description(str(fmu))  # once: large models have thousands of variables
+    _check_start_values(fmu, md, start_values or {})
     log = _LogCollector()
     # Co-Simulation: hand the FMU the slopes of the (piecewise linear) inputs where it can
     # use them, so CS integrates the same input signal as ME instead of a step-wise hold.
-    interpolate = mode == "cs" and inputs is not None and _can_interpolate_inputs(fmu)
+    interpolate = mode == "cs" and inputs is not None and _can_interpolate_inputs(md)
     try:
         with _fmpy_input_fixes(mode, interpolate):
             result = simulate_fmu(
@@ -192,6 +188,7 @@ def simulate(
                 step_finished=None if progress is None else (lambda time, recorder: progress(time) or True),
                 logger=log,
                 validate=False,
+                model_description=md,
             )
     except Exception as err:  # fmpy raises plain Exceptions for FMI errors
         reason = log.messages[-1] if log.messages else (str(err).splitlines() or [type(err).__name__])[0]
