@@ -7,7 +7,7 @@ FMI wrapper (``c/fmu_wrapper.c``) reads (``model_data.h``) and the model descrip
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
@@ -56,20 +56,30 @@ def ordered_variables(model: OdeModel) -> list[ScalarVariable]:
 
 @dataclass
 class JacobianColoring:
-    """Column groups of d(xdot)/dx that share no row: one directional derivative each."""
+    """How d(xdot)/dx is evaluated: column groups that share no row get one forward sweep each;
+    rows with many nonzeros (a body every cable pulls on) are taken from a symbolic Jacobian
+    instead, so they do not force their columns into colours of their own.
+
+    ``source[k]`` says where nonzero ``k`` (column-major, ``colind``/``row``) is found in the
+    vector [compressed sweeps (nx x (n_colors + 1), the last column d(xdot)/dt) | the
+    ``n_symbolic`` nonzeros of the symbolic rows]."""
 
     colind: list[int]
     row: list[int]
     color: list[int]
     n_colors: int
+    source: list[int] = field(default_factory=list)
+    dense_rows: list[int] = field(default_factory=list)
+    n_symbolic: int = 0
 
 
-def color_columns(sparsity: ca.Sparsity) -> JacobianColoring:
-    """Greedy distance-2 column colouring (columns with a common row get different colours)."""
+def color_columns(sparsity: ca.Sparsity, skip_rows: frozenset[int] = frozenset()) -> JacobianColoring:
+    """Greedy distance-2 column colouring (columns with a common row get different colours);
+    rows in ``skip_rows`` do not count."""
     ncol = sparsity.size2()
     colind = [int(i) for i in sparsity.colind()]
     row = [int(i) for i in sparsity.row()]
-    rows_of = [row[colind[j]:colind[j + 1]] for j in range(ncol)]
+    rows_of = [[i for i in row[colind[j]:colind[j + 1]] if i not in skip_rows] for j in range(ncol)]
     cols_of_row: dict[int, list[int]] = {}
     for j, rows in enumerate(rows_of):
         for i in rows:
@@ -81,7 +91,47 @@ def color_columns(sparsity: ca.Sparsity) -> JacobianColoring:
         while c in taken:
             c += 1
         color[j] = c
-    return JacobianColoring(colind, row, color, max(color, default=-1) + 1)
+    n_colors = max(color, default=-1) + 1
+    source = [row[k] + color[j] * sparsity.size1() for j in range(ncol) for k in range(colind[j], colind[j + 1])]
+    return JacobianColoring(colind, row, color, n_colors, source)
+
+
+def plan_jacobian(xdot: ca.SX, x: ca.SX, inputs: list[ca.SX], forward_cost: int
+                  ) -> tuple[JacobianColoring, ca.SX | None]:
+    """Colouring, and where it pays, the symbolic Jacobian of the densest rows.
+
+    Rows with more than twice the median number of nonzeros are differentiated symbolically when
+    that makes the whole Jacobian cheaper (in CasADi instructions) by a fifth or more and its
+    code stays within five forward sweeps."""
+    nx = x.shape[0]
+    sparsity = ca.jacobian_sparsity(xdot, x) if nx else ca.Sparsity(0, 0)
+    plain = color_columns(sparsity)
+    counts = np.bincount(np.array(sparsity.row(), dtype=int), minlength=nx) if nx else np.zeros(0)
+    if not nx or not counts.any():
+        return plain, None
+    threshold = max(8.0, 2 * float(np.median(counts[counts > 0])))
+    dense_rows = [int(i) for i in np.flatnonzero(counts > threshold)]
+    if not dense_rows:
+        return plain, None
+    hybrid = color_columns(sparsity, frozenset(dense_rows))
+    symbolic = ca.jacobian(xdot[dense_rows], x)
+    cost = ca.Function("dense_rows", inputs, [symbolic]).n_instructions()
+    if (forward_cost * (hybrid.n_colors + 1) + cost > 0.8 * forward_cost * (plain.n_colors + 1)
+            or cost > 5 * forward_cost):
+        return plain, None
+    # Nonzeros of the symbolic rows, in the column-major order CasADi stores them.
+    position = {}
+    sym = symbolic.sparsity()
+    for j in range(sym.size2()):
+        for k in range(sym.colind()[j], sym.colind()[j + 1]):
+            position[(dense_rows[sym.row()[k]], j)] = k
+    offset = nx * (hybrid.n_colors + 1)
+    dense = set(dense_rows)
+    hybrid.source = [offset + position[(i, j)] if i in dense else i + hybrid.color[j] * nx
+                     for j in range(nx) for i in hybrid.row[hybrid.colind[j]:hybrid.colind[j + 1]]]
+    hybrid.dense_rows = dense_rows
+    hybrid.n_symbolic = sym.nnz()
+    return hybrid, symbolic
 
 
 def model_functions(model: OdeModel) -> tuple[list[ca.Function], JacobianColoring]:
@@ -100,21 +150,23 @@ def model_functions(model: OdeModel) -> tuple[list[ca.Function], JacobianColorin
     mt, mx, mu, mp, mcp = (ca.MX.sym(n, s.shape[0]) for n, s in
                            (("t", t), ("x", x), ("u", u), ("p", p), ("cp", cp)))
     args = [mt, mx, mu, mp, mcp]
-    # Jacobian columns by colour, plus one column for d(xdot)/dt.
-    sparsity = ca.jacobian_sparsity(model.xdot, x) if nx else ca.Sparsity(0, 0)
-    coloring = color_columns(sparsity)
+    # Jacobian columns by colour, plus one column for d(xdot)/dt; the densest rows symbolically.
+    forward = rhs.forward(1)
+    coloring, symbolic = plan_jacobian(model.xdot, x, [t, x, u, p, cp], forward.n_instructions())
     ncol = coloring.n_colors + 1
     seed_x = np.zeros((nx, ncol))
     for j, c in enumerate(coloring.color):
         seed_x[j, c] = 1.0
     seed_t = np.zeros((1, ncol))
     seed_t[0, -1] = 1.0
-    forward = rhs.forward(1)
     sweep = forward.map(ncol, "serial")
     xdot = rhs(*args)
     compressed = sweep(*args, xdot, ca.DM(seed_t), ca.DM(seed_x), ca.DM.zeros(nu, ncol),
                        ca.DM.zeros(p.shape[0], ncol), ca.DM.zeros(cp.shape[0], ncol))
-    jac = ca.Function("cr_jac", args, [dense(compressed)])
+    rows = ca.MX(0, 1)
+    if symbolic is not None:
+        rows = ca.Function("cr_dense_rows", [t, x, u, p, cp], [symbolic.nz[:]])(*args)
+    jac = ca.Function("cr_jac", args, [dense(compressed), dense(rows)])
     # Directional derivatives of (xdot, outputs) along (dx, du).
     mdx, mdu = ca.MX.sym("dx", nx), ca.MX.sym("du", nu)
     nominal = rhs_y(*args)
@@ -208,6 +260,7 @@ def _model_data(model: OdeModel, variables: list[ScalarVariable], identifier: st
         f"#define N_ASSERT {len(model.assertions)}",
         f"#define JAC_NNZ {len(coloring.row)}",
         f"#define JAC_NCOLORS {coloring.n_colors}",
+        f"#define JAC_NSYMBOLIC {coloring.n_symbolic}",
         f"#define NY {sum(1 for v in variables if v.role == OUTPUT)}",
         f"#define SET_NONE {SET_NONE}",
         f"#define SET_PARAMETER {SET_PARAMETER}",
@@ -223,6 +276,7 @@ def _model_data(model: OdeModel, variables: list[ScalarVariable], identifier: st
         _c_array("int", "JAC_COLIND", [str(i) for i in coloring.colind]),
         _c_array("int", "JAC_ROW", [str(i) for i in coloring.row]),
         _c_array("int", "JAC_COLOR", [str(i) for i in coloring.color]),
+        _c_array("int", "JAC_SOURCE", [str(i) for i in coloring.source]),
         _c_array("int", "Z_OUTPUT_INDEX", _output_positions(variables)),
         _c_array("char", "ASSERT_IS_ERROR", ["1" if a.level == "error" else "0" for a in model.assertions]),
         _c_array("char", "ASSERT_PARAMETERS_ONLY", ["1" if a.parameters_only else "0" for a in model.assertions]),

@@ -71,7 +71,9 @@ typedef struct {
     /* Co-Simulation */
     rb_solver *rb;
     double atol[DIM(NX)];
-    double jac_c[DIM(NX * (JAC_NCOLORS + 1))]; /* compressed Jacobian, then df/dt */
+    /* [compressed Jacobian by colour | df/dt | nonzeros of the symbolic dense rows]; JAC_SOURCE
+     * says where each Jacobian nonzero is */
+    double jac_c[DIM(NX * (JAC_NCOLORS + 1) + JAC_NSYMBOLIC)];
 #if USE_SPARSE_LU
     double lu_val[LU_NNZ]; /* W on the pattern of its factors, then L and U */
     double lu_work[NX];    /* zero between calls of slu_factor */
@@ -672,13 +674,13 @@ static int rb_rhs_cb(void *ctx, double t, const double *x, double *f) {
     return nonfinite(f, NX);
 }
 
-/* The compressed Jacobian into m->jac_c, and df/dt. */
+/* The compressed Jacobian (and the symbolic dense rows) into m->jac_c, and df/dt. */
 static int eval_jac_c(Model *m, double t, const double *x, double *dfdt) {
     const double *in[5] = {&t, x, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCP)};
-    double *out[1] = {m->jac_c};
+    double *out[2] = {m->jac_c, JAC_NSYMBOLIC > 0 ? m->jac_c + NX * (JAC_NCOLORS + 1) : NULL};
     int j;
     inputs_at(m, t);
-    if (call(m, cr_jac, 5, in, 1, out)) return 1;
+    if (call(m, cr_jac, 5, in, 2, out)) return 1;
     memcpy(dfdt, m->jac_c + NX * JAC_NCOLORS, sizeof(double) * NX);
     if (NU > 0 && has_input_derivatives(m)) {
         /* moving inputs: d f/dt also has (d f/d u) du */
@@ -700,7 +702,7 @@ static int rb_jac_cb(void *ctx, double t, const double *x, double *J, double *df
     memset(J, 0, sizeof(double) * NX * NX);
     for (j = 0; j < NX; j++)
         for (k = JAC_COLIND[j]; k < JAC_COLIND[j + 1]; k++)
-            J[JAC_ROW[k] + j * NX] = m->jac_c[JAC_ROW[k] + JAC_COLOR[j] * NX];
+            J[JAC_ROW[k] + j * NX] = m->jac_c[JAC_SOURCE[k]];
     return 0;
 }
 
@@ -716,7 +718,7 @@ static int rb_lsetup_cb(void *ctx, double t, const double *x, int jac_ok, double
     memset(m->lu_val, 0, sizeof m->lu_val);
     for (j = 0; j < NX; j++)
         for (k = JAC_COLIND[j]; k < JAC_COLIND[j + 1]; k++)
-            m->lu_val[LU_JAC_MAP[k]] = -m->jac_c[JAC_ROW[k] + JAC_COLOR[j] * NX];
+            m->lu_val[LU_JAC_MAP[k]] = -m->jac_c[JAC_SOURCE[k]];
     if (nonfinite(m->lu_val, LU_NNZ)) return -1;
     for (j = 0; j < NX; j++) m->lu_val[LU_DIAG[j]] += hgamma_inv;
     m->lu_use_dense = 0;
@@ -728,7 +730,7 @@ static int rb_lsetup_cb(void *ctx, double t, const double *x, int jac_ok, double
     memset(m->lu_dense, 0, sizeof(double) * NX * NX);
     for (j = 0; j < NX; j++) {
         for (k = JAC_COLIND[j]; k < JAC_COLIND[j + 1]; k++)
-            m->lu_dense[JAC_ROW[k] + j * NX] = -m->jac_c[JAC_ROW[k] + JAC_COLOR[j] * NX];
+            m->lu_dense[JAC_ROW[k] + j * NX] = -m->jac_c[JAC_SOURCE[k]];
         m->lu_dense[j + j * NX] += hgamma_inv;
     }
     return rb_lu_factor(m->lu_dense, m->lu_piv, NX) ? 1 : 0;
