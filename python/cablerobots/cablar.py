@@ -124,22 +124,34 @@ def run_open_loop(fmu: Path, trajectory: Trajectory, commands, mode: str, progre
 
 @dataclass
 class PoseController:
-    """PI correction of the winch commands from the measured pose error.
+    """PID correction of the winch commands from the measured platform pose.
 
-    A pose correction dX (position and small rotation) changes the cable lengths by
+    A platform displacement dX (position, small rotation) changes the cable lengths by
     dl = -A^T dX (A the structure matrix at the desired pose), so the commands become
-    l_ff - A^T (kp e + ki * integral of e), e = desired - measured pose (m, rad).
+    l_ff - A^T (kp e + ki * integral of e + kd de/dt), e = desired - measured pose (m, rad)
+    weighted by ``axes``, de/dt from the desired and the measured platform velocity.
+
+    By default only y and z, the robot's planar motion, are fed back: the out-of-plane x and
+    the rotations are weakly stiff and almost undamped, and PI loops on them (kp 0.5, ki 2)
+    went unstable within the 70 s of Table 4 (after ~25 s with all six axes, ~65 s with x, y,
+    z). The derivative term (kd 0.01 s) damps the platform's y-z modes: without it the PI loop
+    tracked no better than the feed-forward alone (2.7 mm); with it, 1.4 mm at most.
     """
 
     kp: float = 0.5
     ki: float = 2.0
+    kd: float = 0.01
+    axes: tuple[float, ...] = (0.0, 1.0, 1.0, 0.0, 0.0, 0.0)  # x, y, z, roll, pitch, yaw
 
     def __post_init__(self) -> None:
         self.integral = np.zeros(6)
 
-    def correction(self, structure: np.ndarray, error: np.ndarray, dt: float) -> np.ndarray:
+    def correction(self, structure: np.ndarray, error: np.ndarray, rate_error: np.ndarray, dt: float) -> np.ndarray:
+        weights = np.asarray(self.axes)
+        error = np.asarray(error, dtype=float) * weights
         self.integral += error * dt
-        return -structure.T @ (self.kp * error + self.ki * self.integral)
+        damping = np.asarray(rate_error, dtype=float) * weights
+        return -structure.T @ (self.kp * error + self.ki * self.integral + self.kd * damping)
 
 
 def run_cosim(fmu: Path, trajectory: Trajectory, commands, progress: bool = True,
@@ -162,6 +174,7 @@ def run_cosim(fmu: Path, trajectory: Trajectory, commands, progress: bool = True
     in_refs = [vr[f"lCmd[{i + 1}]"] for i in range(N_CABLES)]
     rate_refs = [vr[f"lCmdRate[{i + 1}]"] for i in range(N_CABLES)]
     pose_refs = [vr[n] for n in outputs[:6]]
+    velocity_refs = [vr[f"platform.v[{i}]"] for i in (1, 2, 3)]
     stop = trajectory.total_duration_s
     n_steps = int(round(stop / step_s))
     record_every = max(1, int(round(OUTPUT_INTERVAL_S / step_s)))
@@ -186,7 +199,10 @@ def run_cosim(fmu: Path, trajectory: Trajectory, commands, progress: bool = True
             pose[3:] = np.radians(pose[3:])
             target = np.concatenate([desired.position_m[k], desired.rpy_rad[k]])
             state = inverse_kinematics(desired.position_m[k], desired.rpy_rad[k], geometry)
-            command = feedforward[k + 1] + controller.correction(state.structure_matrix, target - pose, step_s)
+            rate_error = np.concatenate([desired.velocity_m_s[k] - np.array(slave.getReal(velocity_refs)),
+                                         np.zeros(3)])
+            command = feedforward[k + 1] + controller.correction(state.structure_matrix, target - pose, rate_error,
+                                                                 step_s)
             slave.setReal(in_refs, list(command))
             slave.setReal(rate_refs, list((command - previous) / step_s))  # the winch speed over this step
             previous = command
