@@ -65,9 +65,9 @@ def test_k_times_l_and_m_over_l_stay_constant(runs):
     """Eqs. (7), (9)-(11): k = EA/l and m = mSpec*l along the run (Figure 9)."""
     results, _ = runs
     table = results["cs"].results
-    area = np.pi * cablar.DIAMETER_M ** 2 / 4
+    area = np.pi * 0.005 ** 2 / 4  # the CABLAR cables: diam 5 mm, E 125 GPa (the paper's Figure 4)
     for i in range(1, 9):
-        np.testing.assert_allclose(table[f"k{i}"] * table[f"l{i}"], cablar.E_PA * area, rtol=1e-12)
+        np.testing.assert_allclose(table[f"k{i}"] * table[f"l{i}"], 125e9 * area, rtol=1e-12)
         np.testing.assert_allclose(table[f"m{i}"] / table[f"l{i}"], 0.012, rtol=1e-12)
     assert np.ptp(table["l1"]) > 0.3  # the cables really changed length
 

@@ -55,14 +55,14 @@ def _case(name: str, fmu_dir: Path, work: Path) -> dict:
         started = time.perf_counter()
         simulate(fmu, name.split("_")[1], relative_tolerance=1e-6)
     elif name == "cosim_1khz":
-        from .cablar import _feedforward, run_cosim
+        from .cablar import feedforward, run_cosim
         from .trajectory import Trajectory, Waypoint
 
         fmu = cablar_fmu(fmu_dir=fmu_dir)
         trajectory = Trajectory([Waypoint((0.4, -2.5, 1.36)), Waypoint((0.4, -2.45, 1.38), duration_s=0.5)],
                                 dwell_s=0.25)
         t = np.linspace(0, trajectory.total_duration_s, 101)
-        commands = _feedforward(trajectory, t, 5, "paper")
+        commands = feedforward(fmu, trajectory, t, 5, "paper")
         started = time.perf_counter()
         run_cosim(fmu, trajectory, commands, progress=False)
         extra["simulated_s"] = trajectory.total_duration_s

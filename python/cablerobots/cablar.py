@@ -16,6 +16,7 @@ x is reported relative to the platform's nominal plane, the pulley plane x = 0.4
 from __future__ import annotations
 
 import argparse
+import shutil
 import sys
 import time
 from collections.abc import Callable
@@ -37,8 +38,6 @@ FEEDFORWARD_RATE_HZ = 100.0
 OUTPUT_INTERVAL_S = 0.01
 COSIM_STEP_S = 1e-3
 SLACK_TENSION_N = 0.5  # a cable below this tension counts as slack
-E_PA = 125e9  # Young's modulus of the FMU's cables (its default)
-DIAMETER_M = 0.005
 POSE = ("x", "y", "z", "roll", "pitch", "yaw")
 
 
@@ -220,10 +219,8 @@ def run_cosim(fmu: Path, trajectory: Trajectory, commands, progress: bool = True
             bar.close()
         try:
             slave.freeInstance()
-        except Exception:
+        except Exception:  # already failed: the error that matters is being raised
             pass
-        import shutil
-
         shutil.rmtree(unzipped, ignore_errors=True)
     return pd.DataFrame(rows, columns=["time"] + outputs)
 
@@ -339,7 +336,7 @@ def run(trajectory_file: Path | str | None = None, rule: str = "paper", nelm: in
                      progress=(lambda s: print(s, file=sys.stderr, flush=True)) if progress else None)
     sample_t = np.linspace(0.0, trajectory.total_duration_s,
                            int(round(trajectory.total_duration_s * FEEDFORWARD_RATE_HZ)) + 1)
-    commands = _feedforward(trajectory, sample_t, nelm, rule)
+    commands = feedforward(fmu, trajectory, sample_t, nelm, rule)
     started = time.perf_counter()
     if mode == "cosim":
         raw = run_cosim(fmu, trajectory, commands, progress)
@@ -362,11 +359,21 @@ def run(trajectory_file: Path | str | None = None, rule: str = "paper", nelm: in
     return CablarRun(results, summary)
 
 
-def _feedforward(trajectory: Trajectory, sample_t: np.ndarray, nelm: int, rule: str):
+def cable_rigidity(fmu: Path) -> tuple[float, float]:
+    """Young's modulus (Pa) and cross-section (m2) of the FMU's cables: the feed-forward
+    compensates the stretch of exactly the cables it drives."""
+    from .fmu import variables
+
+    found = variables(fmu)
+    return found["E"].start, np.pi * found["diam"].start ** 2 / 4
+
+
+def feedforward(fmu: Path, trajectory: Trajectory, sample_t: np.ndarray, nelm: int, rule: str):
+    """Feed-forward winch commands for the FMU's cables along ``trajectory``."""
     from .winch import feedforward_commands
 
-    area = np.pi * DIAMETER_M ** 2 / 4
-    return feedforward_commands(trajectory, sample_t, E_PA, area, nelm, rule)
+    youngs_modulus, area = cable_rigidity(fmu)
+    return feedforward_commands(trajectory, sample_t, youngs_modulus, area, nelm, rule)
 
 
 def format_summary(summary: dict) -> str:
