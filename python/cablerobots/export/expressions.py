@@ -502,9 +502,6 @@ class Evaluator:
         """Inline a Modelica function: run its algorithm on symbolic arguments."""
         function = self.functions.get(name)
         if function is None:
-            builtin = name.split(".")[-1]
-            if builtin in ("cross", "skew", "identity", "transpose"):
-                raise self.unsupported(f"function {name}", node)
             raise self.unsupported(f"call of unknown function {name}", node)
         if function.get("external"):
             raise self.unsupported(f"external function {name}", node)

@@ -220,7 +220,7 @@ def flatten(library: Path | str, model: str, modifiers: dict[str, Any] | None = 
                 raise
             raise ExportError(f"{model}: Modelica front end (rumoca) crashed: {_first_line(err)}") from None
     sources = SourceMap(files=texts)
-    _index_sources(flat, sources, isolated, library)
+    _index_sources(flat, sources)
     main_text = _class_text(texts, model)
     return FrontEndResult(
         model=model,
@@ -264,7 +264,7 @@ def _first_line(err: BaseException) -> str:
     return lines[0] if lines else text
 
 
-def _index_sources(flat: dict, sources: SourceMap, isolated: Path, library: Path) -> None:
+def _index_sources(flat: dict, sources: SourceMap) -> None:
     """Learn which file each rumoca source hash stands for.
 
     rumoca names sources by a hash only. Every variable reference in the flat equations has a

@@ -446,21 +446,24 @@ class Translator:
         return self._equations(self.dae.get("f_x") or [], self.dae.get("structured_equations") or [],
                                self._eval)
 
-    def _equations(self, entries: list, structured: list, evaluator: Evaluator) -> list[blt.Equation]:
-        """Scalar equations of a DAE equation list. rumoca leaves the interior iterations of
-        some for-equations unmaterialised (their entries read `der(x[i]) - 0.0`) and keeps the
-        loop body as a template: those entries are rebuilt from the template."""
+    def _equations(self, entries: list, structured: list, evaluator: Evaluator,
+                   skip: frozenset[int] = frozenset()) -> list[blt.Equation]:
+        """Scalar equations of a DAE equation list, but for the indices in ``skip``. rumoca
+        leaves the interior iterations of some for-equations unmaterialised (their entries read
+        `der(x[i]) - 0.0`) and keeps the loop body as a template: those are rebuilt from it."""
         templated = _unrolled_templates(structured)
         base = evaluator.scope
         out: list[blt.Equation] = []
         try:
             for index, eq in enumerate(entries):
+                if index in skip:
+                    continue
+                evaluator.scope = base
                 if index in templated:
                     body, binders = templated[index]
                     evaluator.scope = base.with_locals({k: arr(v) for k, v in binders.items()})
                     eq = {"rhs": body, "origin": eq.get("origin", "for-equation")}
                 out += self._scalar_equations(eq, evaluator)
-                evaluator.scope = base
         finally:
             evaluator.scope = base
         return out
@@ -540,22 +543,17 @@ class Translator:
         evaluator = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources, der=self._init_der)
         state_names = [v.name for v in self.variables if v.role == STATE]
         fixed: set[int] = set()
-        user_entries = []
-        for eq in self.dae.get("initial_equations") or []:
+        replaced: set[int] = set()  # rumoca's fixed-start equations: our start equations replace them
+        initial = self.dae.get("initial_equations") or []
+        for index, eq in enumerate(initial):
             origin = eq.get("origin", "")
             if origin.startswith("fixed start initialization for "):
-                base = origin[len("fixed start initialization for "):]
-                first, dims = self.x_base.get(base, (None, None))
+                first, dims = self.x_base.get(origin[len("fixed start initialization for "):], (None, None))
                 if first is not None:
                     fixed.update(range(first, first + int(np.prod(dims or [1]))))
-                    user_entries.append(None)  # keeps the positions the templates refer to
-                    continue
-            user_entries.append(eq)
-        templated = _unrolled_templates(self.dae.get("initial_structured_equations") or [])
-        user_equations = self._equations(
-            [e if e is not None or i in templated else {"rhs": {"Literal": {"value": {"Real": 0.0}}}}
-             for i, e in enumerate(user_entries)],
-            self.dae.get("initial_structured_equations") or [], evaluator)
+                    replaced.add(index)
+        user_equations = self._equations(initial, self.dae.get("initial_structured_equations") or [],
+                                         evaluator, frozenset(replaced))
         # Unknowns of the initial system: states, derivatives, algebraics.
         unknowns = self.x_syms + self.xd_syms + self.z_syms
         start_eq = [blt.Equation(self.x_syms[i] - self.xs_syms[i], f"start value of {state_names[i]}", "start")
