@@ -9,9 +9,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cablerobots import cablar, tables
+from cablerobots import tables
 from cablerobots.cli import main
 from cablerobots.fmu import variables
+from cablerobots.studies import cablar
 from library_fmus import fmu_dir
 
 SHORT_MOVE = "x,y,z,duration_s\n0,-2.5,1.36,\n0,-2.0,1.5,1.5\n"  # 1 s dwell, 1.5 s move, 1 s dwell

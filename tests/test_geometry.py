@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cablerobots import geometry as geo
 from cablerobots.errors import InputError
+from cablerobots.robot import geometry as geo
 
 
 @pytest.fixture(scope="module")

@@ -10,8 +10,8 @@ from scipy.linalg import expm
 
 from cablerobots import tables
 from cablerobots.errors import InputError
-from cablerobots.geometry import CablarGeometry, rotation_from_rpy
-from cablerobots.kinematics import cable_lengths, inverse_kinematics, length_jacobian_rpy
+from cablerobots.robot.geometry import CablarGeometry, rotation_from_rpy
+from cablerobots.robot.kinematics import cable_lengths, inverse_kinematics, length_jacobian_rpy
 
 CABLAR = CablarGeometry()
 POSES = [

@@ -8,9 +8,9 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from cablerobots import regress
 from cablerobots.export import ensure_fmu
 from cablerobots.library import default_library, example_models
+from cablerobots.studies import regress
 from library_fmus import fmu_dir
 
 EXAMPLES = example_models()

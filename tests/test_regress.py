@@ -7,10 +7,10 @@ import shutil
 import pandas as pd
 import pytest
 
-from cablerobots import regress
 from cablerobots.cli import main
 from cablerobots.errors import InputError
 from cablerobots.library import default_library
+from cablerobots.studies import regress
 from library_fmus import fmu_dir
 
 FAST = ["CableRobots.Examples.SagTest", "CableRobots.Examples.PayOut"]

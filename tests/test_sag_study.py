@@ -8,8 +8,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cablerobots import sag
 from cablerobots.cli import main
+from cablerobots.studies import sag
 from library_fmus import fmu_dir
 
 SAG_COLUMNS = ["length_m", "experiment_mm", "paper_sim_mm", "model_mm", "abs_error_mm"]

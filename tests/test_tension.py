@@ -8,9 +8,9 @@ from scipy.optimize import Bounds, LinearConstraint, minimize
 
 from cablerobots import tables
 from cablerobots.errors import InputError
-from cablerobots.geometry import CablarGeometry, rotation_from_rpy
-from cablerobots.kinematics import inverse_kinematics
-from cablerobots.tension import distribute_tensions, required_wrench, solve_tensions
+from cablerobots.robot.geometry import CablarGeometry, rotation_from_rpy
+from cablerobots.robot.kinematics import inverse_kinematics
+from cablerobots.robot.tension import distribute_tensions, required_wrench, solve_tensions
 
 CABLAR = CablarGeometry()
 TABLE4_WORLD = CABLAR.world_from_table(tables.trajectory_points())

@@ -9,7 +9,7 @@ import pytest
 
 from cablerobots import tables
 from cablerobots.errors import InputError
-from cablerobots.trajectory import (
+from cablerobots.robot.trajectory import (
     DEFAULT_DWELL_S,
     PAPER_RUN_DURATION_S,
     Trajectory,

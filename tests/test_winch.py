@@ -7,9 +7,9 @@ import pytest
 
 from cablerobots import tables
 from cablerobots.errors import InputError
-from cablerobots.kinematics import cable_lengths
-from cablerobots.trajectory import Trajectory, Waypoint
-from cablerobots.winch import (
+from cablerobots.robot.kinematics import cable_lengths
+from cablerobots.robot.trajectory import Trajectory, Waypoint
+from cablerobots.robot.winch import (
     commanded_lengths,
     effective_stiffness,
     feedforward_commands,

@@ -3,7 +3,7 @@
 The CSV files in ``cablerobots/data`` are plain transcriptions of the paper (provenance in
 ``data/README.md``); this module turns them into numpy arrays / a DataFrame / a dataclass in
 SI units. Nothing here is adjusted: in particular :func:`trajectory_points` returns Table 4
-as printed (x = 0, relative to the nominal plane), see :mod:`cablerobots.geometry` for the
+as printed (x = 0, relative to the nominal plane), see :mod:`cablerobots.robot.geometry` for the
 conversion to world coordinates.
 """
 
@@ -72,7 +72,7 @@ def trajectory_points() -> np.ndarray:
     """Table 4: the 13 trajectory coordinates P_i, exactly as printed.
 
     The x column is 0 throughout; the paper's platform plane is the pulley plane x = 0.4 m,
-    so world x = 0.4 + x_table (see :data:`cablerobots.geometry.NOMINAL_PLANE_X_M`).
+    so world x = 0.4 + x_table (see :data:`cablerobots.robot.geometry.NOMINAL_PLANE_X_M`).
 
     Returns
     -------

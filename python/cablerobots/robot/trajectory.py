@@ -26,9 +26,9 @@ dwells of 1 s) last exactly 70 s, the paper's run length: gain ≈ 3.10 s/sqrt(m
 Coordinates
 -----------
 Table 4 and user CSV files give x relative to the platform's nominal plane (the pulley
-plane, x0 = 0.4 m, see :mod:`cablerobots.geometry`). :meth:`Trajectory.from_table4` and
+plane, x0 = 0.4 m, see :mod:`cablerobots.robot.geometry`). :meth:`Trajectory.from_table4` and
 :meth:`Trajectory.from_csv` add ``x_offset_m`` (default x0), so the trajectory they return is
-in **world** coordinates, ready for :func:`cablerobots.kinematics.inverse_kinematics`. The
+in **world** coordinates, ready for :func:`cablerobots.robot.kinematics.inverse_kinematics`. The
 positions of a :class:`Trajectory` built directly are used as given.
 
 User CSV format
@@ -55,7 +55,7 @@ from numpy.typing import ArrayLike
 
 from cablerobots import tables
 from cablerobots.errors import InputError
-from cablerobots.geometry import NOMINAL_PLANE_X_M
+from cablerobots.robot.geometry import NOMINAL_PLANE_X_M
 
 #: The paper's simulation length, s ("simulated for 70 seconds").
 PAPER_RUN_DURATION_S = 70.0

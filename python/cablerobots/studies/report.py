@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .output import atomic_path, write_json
+from ..output import atomic_path, write_json
 
 
 def _rel(path: Path, root: Path) -> str:

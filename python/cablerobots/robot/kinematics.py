@@ -1,7 +1,7 @@
 """Inverse kinematics and the structure matrix of a cable robot (CABLAR by default).
 
 For a platform pose (position r of the platform reference point in the world frame, m, and
-orientation rpy, rad, see :mod:`cablerobots.geometry` for the convention R = Rz·Ry·Rx),
+orientation rpy, rad, see :mod:`cablerobots.robot.geometry` for the convention R = Rz·Ry·Rx),
 cable i runs from its platform attachment point a_i = r + R·pP_i to its pulley point bB_i:
 
     c_i = bB_i - a_i          (cable vector, m)
@@ -22,7 +22,7 @@ Sign convention (checked in tests/test_kinematics.py): for a small platform twis
     δl = -Aᵀ · [δr; δφ],
 
 i.e. moving the platform along a cable shortens it. With rpy coordinates,
-δφ = E(rpy)·δrpy (:func:`cablerobots.geometry.euler_rate_matrix`), so
+δφ = E(rpy)·δrpy (:func:`cablerobots.robot.geometry.euler_rate_matrix`), so
 dl/d(r, rpy) = -Aᵀ · blockdiag(I, E) (:func:`length_jacobian_rpy`).
 """
 
@@ -34,7 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cablerobots.errors import InputError
-from cablerobots.geometry import CablarGeometry, euler_rate_matrix, rotation_from_rpy
+from cablerobots.robot.geometry import CablarGeometry, euler_rate_matrix, rotation_from_rpy
 
 # A cable shorter than this has no defined direction (platform point on the pulley), m.
 _MIN_CABLE_LENGTH_M = 1e-9

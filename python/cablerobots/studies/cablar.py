@@ -2,7 +2,7 @@
 
 The trajectory (Table 4 by default) is turned into feed-forward winch commands in Python
 (inverse kinematics, a QP tension distribution, elastic-stretch compensation; see
-:mod:`cablerobots.winch`) and drives the CABLAR FMU's inputs ``lCmd[1..8]``:
+:mod:`cablerobots.robot.winch`) and drives the CABLAR FMU's inputs ``lCmd[1..8]``:
 
 - ``me``: fmpy's CVode on the Model Exchange FMU with the commands as an input signal;
 - ``cs``: the FMU's own Rosenbrock solver (Co-Simulation) with the same input signal;
@@ -26,9 +26,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .errors import InputError, SimulationError
-from .geometry import NOMINAL_PLANE_X_M, CablarGeometry
-from .trajectory import Trajectory
+from ..errors import InputError, SimulationError
+from ..robot.geometry import NOMINAL_PLANE_X_M, CablarGeometry
+from ..robot.trajectory import Trajectory
 
 CABLAR_MODEL = "CableRobots.Robots.CABLAR"
 N_CABLES = 8
@@ -52,8 +52,8 @@ class CablarRun:
 def cablar_fmu(nelm: int = 5, rule: str = "paper", fmu_dir: Path | str = "fmus", backend: str = "auto",
                library: Path | None = None, progress: Callable[[str], None] | None = None) -> Path:
     """The CABLAR FMU for ``nelm`` elements per cable and a stiffness rule, built when needed."""
-    from .export import ensure_fmu
-    from .library import default_library
+    from ..export import ensure_fmu
+    from ..library import default_library
 
     if rule not in RULES:
         raise InputError(f"unknown stiffness rule {rule!r} (choose paper or series)")
@@ -105,7 +105,7 @@ def _progress_bar(total_s: float, label: str):
 
 def run_open_loop(fmu: Path, trajectory: Trajectory, commands, mode: str, progress: bool = True) -> pd.DataFrame:
     """ME or CS with the feed-forward commands as the input signal."""
-    from .fmu import input_signal, simulate
+    from ..fmu import input_signal, simulate
 
     rates = np.gradient(commands.commanded_lengths_m, commands.time_s, axis=0)
     columns = {f"lCmd[{i + 1}]": commands.commanded_lengths_m[:, i] for i in range(N_CABLES)}
@@ -159,7 +159,7 @@ def run_cosim(fmu: Path, trajectory: Trajectory, commands, progress: bool = True
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
 
-    from .kinematics import inverse_kinematics
+    from ..robot.kinematics import inverse_kinematics
 
     controller = controller or PoseController()
     geometry = CablarGeometry()
@@ -285,7 +285,7 @@ def _figure(results: pd.DataFrame, names: tuple[str, ...], unit: str, title: str
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .output import save_figure
+    from ..output import save_figure
 
     fig, axes = plt.subplots(len(names), 1, figsize=(9, 2.4 * len(names)), sharex=True)
     for ax, name in zip(axes, names):
@@ -307,7 +307,7 @@ def plot_cables(results: pd.DataFrame, path: Path, title: str) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .output import save_figure
+    from ..output import save_figure
 
     fig, axes = plt.subplots(3, 1, figsize=(9, 7.5), sharex=True)
     colors = ["tab:red", "tab:blue", "tab:green", "tab:purple"]
@@ -326,7 +326,7 @@ def run(trajectory_file: Path | str | None = None, rule: str = "paper", nelm: in
         out: Path | str = "results/cablar", fmu_dir: Path | str = "fmus", backend: str = "auto",
         progress: bool = True) -> CablarRun:
     """The whole study; writes results.csv, fig7/8/9 PNGs and summary.json into ``out``."""
-    from .output import write_csv, write_json
+    from ..output import write_csv, write_json
 
     if mode not in MODES:
         raise InputError(f"unknown mode {mode!r} (choose {', '.join(MODES)})")
@@ -362,7 +362,7 @@ def run(trajectory_file: Path | str | None = None, rule: str = "paper", nelm: in
 def cable_rigidity(fmu: Path) -> tuple[float, float]:
     """Young's modulus (Pa) and cross-section (m2) of the FMU's cables: the feed-forward
     compensates the stretch of exactly the cables it drives."""
-    from .fmu import variables
+    from ..fmu import variables
 
     found = variables(fmu)
     return found["E"].start, np.pi * found["diam"].start ** 2 / 4
@@ -370,7 +370,7 @@ def cable_rigidity(fmu: Path) -> tuple[float, float]:
 
 def feedforward(fmu: Path, trajectory: Trajectory, sample_t: np.ndarray, nelm: int, rule: str):
     """Feed-forward winch commands for the FMU's cables along ``trajectory``."""
-    from .winch import feedforward_commands
+    from ..robot.winch import feedforward_commands
 
     youngs_modulus, area = cable_rigidity(fmu)
     return feedforward_commands(trajectory, sample_t, youngs_modulus, area, nelm, rule)

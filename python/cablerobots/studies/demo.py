@@ -15,9 +15,9 @@ def _say(message: str) -> None:
 def run(out: Path, fmu_dir: Path, backend: str = "auto", rules: tuple[str, ...] = ("paper", "series"),
         mode: str = "cs") -> int:
     """Returns 0 when every check passed, 1 otherwise (the report is written either way)."""
+    from ..export import ensure_fmu
+    from ..library import default_library, example_models
     from . import cablar, sag
-    from .export import ensure_fmu
-    from .library import default_library, example_models
     from .report import write_report
 
     library = default_library()

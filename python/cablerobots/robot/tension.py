@@ -1,6 +1,6 @@
 """Tension distribution: cable tensions that hold (or accelerate) the platform.
 
-Given the structure matrix A of a pose (:mod:`cablerobots.kinematics`) and the wrench the
+Given the structure matrix A of a pose (:mod:`cablerobots.robot.kinematics`) and the wrench the
 cables must supply, find T (n,) with
 
     A·T = w_required,   t_min <= T <= t_max,   minimising ||T - t_ref||²,
@@ -33,8 +33,8 @@ import quadprog
 from numpy.typing import ArrayLike
 
 from cablerobots.errors import InputError
-from cablerobots.geometry import CablarGeometry, rotation_from_rpy
-from cablerobots.kinematics import CableState, inverse_kinematics
+from cablerobots.robot.geometry import CablarGeometry, rotation_from_rpy
+from cablerobots.robot.kinematics import CableState, inverse_kinematics
 
 #: Default tension floor, N: the minimum tension of the paper's sag experiment.
 DEFAULT_T_MIN_N = 6.0

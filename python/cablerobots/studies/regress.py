@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .errors import InputError
+from ..errors import InputError
 
 DEFAULT_RTOL = 1e-3
 DEFAULT_ATOL = 1e-9
@@ -60,7 +60,7 @@ def simulate_example(fmu: Path, mode: str) -> pd.DataFrame:
     """The example over its default experiment, its outputs at the experiment's interval."""
     from fmpy import read_model_description
 
-    from .fmu import simulate
+    from ..fmu import simulate
 
     md = read_model_description(str(fmu))
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
@@ -100,7 +100,7 @@ def plot(model: str, result: pd.DataFrame, reference: pd.DataFrame, path: Path, 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .output import save_figure
+    from ..output import save_figure
 
     names = [c for c in reference.columns if c != "time"][:limit]
     fig, axes = plt.subplots(len(names), 1, figsize=(8, 2.2 * len(names)), sharex=True, squeeze=False)
@@ -120,9 +120,9 @@ def run(models: list[str] | None = None, out: Path | str = "results/regress", re
         mode: str = "me", update: bool = False, rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
         fmu_dir: Path | str = "fmus", backend: str = "auto") -> tuple[pd.DataFrame, bool]:
     """Compare (or with ``update``, rewrite) the references; returns the table and whether all passed."""
-    from .export import ensure_fmu
-    from .library import default_library, example_models
-    from .output import write_csv, write_json
+    from ..export import ensure_fmu
+    from ..library import default_library, example_models
+    from ..output import write_csv, write_json
 
     library = default_library()
     references = Path(references) if references else library / "Examples"

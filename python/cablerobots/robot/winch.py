@@ -43,13 +43,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cablerobots.errors import InputError
-from cablerobots.geometry import (
+from cablerobots.robot.geometry import (
     CablarGeometry,
     angular_acceleration_from_rpy_rates,
     angular_velocity_from_rpy_rates,
 )
-from cablerobots.tension import DEFAULT_T_MAX_N, DEFAULT_T_MIN_N, solve_tensions
-from cablerobots.trajectory import Trajectory
+from cablerobots.robot.tension import DEFAULT_T_MAX_N, DEFAULT_T_MIN_N, solve_tensions
+from cablerobots.robot.trajectory import Trajectory
 
 StiffnessRule = Literal["paper", "series"]
 STIFFNESS_RULES: tuple[str, ...] = ("paper", "series")
@@ -215,7 +215,7 @@ def feedforward_commands(
     include_inertia
         Add m·a and I·α + ω x I·ω to the required wrench (else quasi-static).
     t_min_n, t_max_n, t_ref
-        Tension distribution settings, see :func:`cablerobots.tension.solve_tensions`.
+        Tension distribution settings, see :func:`cablerobots.robot.tension.solve_tensions`.
 
     Raises
     ------

@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .errors import InputError, SimulationError
-from .tables import sag_table
+from ..errors import InputError, SimulationError
+from ..tables import sag_table
 
 SAG_MODEL = "CableRobots.Examples.SagTest"
 DEFAULT_NELM = 5
@@ -47,8 +47,8 @@ class FitResult:
 def sag_fmu(nelm: int = DEFAULT_NELM, fmu_dir: Path | str = "fmus", backend: str = "auto",
             library: Path | None = None) -> Path:
     """The SagTest FMU for ``nelm`` elements, built when missing or stale."""
-    from .export import ensure_fmu
-    from .library import default_library
+    from ..export import ensure_fmu
+    from ..library import default_library
 
     if not isinstance(nelm, (int, np.integer)) or nelm < 1:
         raise InputError(f"nElm must be an integer of at least 1, got {nelm}")
@@ -58,7 +58,7 @@ def sag_fmu(nelm: int = DEFAULT_NELM, fmu_dir: Path | str = "fmus", backend: str
 
 def default_parameters(fmu: Path) -> dict[str, float]:
     """The SagTest parameters as the FMU's start values."""
-    from .fmu import variables
+    from ..fmu import variables
 
     names = ("nElm", "T", "cRot", "dRot", "mSpec", "E", "diam", "dAxial", "dDrag", "stiffnessRule")
     found = variables(fmu)
@@ -67,7 +67,7 @@ def default_parameters(fmu: Path) -> dict[str, float]:
 
 def simulate_sag(fmu: Path, length_m: float, parameters: dict[str, float], mode: str = "cs") -> float:
     """Sag (m) of the mid-span mass at rest for one cable length."""
-    from .fmu import simulate
+    from ..fmu import simulate
 
     if not np.isfinite(length_m) or length_m <= 0:
         raise InputError(f"cable length must be positive, got {length_m}")
@@ -169,7 +169,7 @@ def plot(frame: pd.DataFrame, path: Path, title: str) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .output import save_figure
+    from ..output import save_figure
 
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 6.5), sharex=True,
                                       gridspec_kw={"height_ratios": [2.2, 1]})
@@ -202,7 +202,7 @@ class SagReport:
 def run(nelm: int = DEFAULT_NELM, out: Path | str = "results/sag", fit: bool = False, mode: str = "cs",
         fmu_dir: Path | str = "fmus", backend: str = "auto", progress: bool = True) -> SagReport:
     """The whole study: (fit,) simulate the nine lengths, write sag.csv, sag.png, summary.json."""
-    from .output import write_csv, write_json
+    from ..output import write_csv, write_json
 
     out = Path(out)
     started = time.perf_counter()

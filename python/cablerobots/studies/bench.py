@@ -34,10 +34,10 @@ CASES = {
 
 def _case(name: str, fmu_dir: Path, work: Path) -> dict:
     """Runs one case in this process; returns its measurements."""
+    from ..export import export_fmu_report
+    from ..fmu import simulate
+    from ..library import default_library
     from .cablar import cablar_fmu
-    from .export import export_fmu_report
-    from .fmu import simulate
-    from .library import default_library
 
     library = default_library()
     started = time.perf_counter()
@@ -48,15 +48,15 @@ def _case(name: str, fmu_dir: Path, work: Path) -> dict:
         extra = {f"stage_{k.split(' ')[0]}_s": v for k, v in report.timings.items()}
         extra["c_bytes"] = report.c_bytes
     elif name.startswith(("sag_", "hold_")):
-        from .export import ensure_fmu
+        from ..export import ensure_fmu
 
         model = "CableRobots.Examples.SagTest" if name.startswith("sag") else "CableRobots.Examples.CABLARHold"
         fmu = ensure_fmu(library, model, fmu_dir)
         started = time.perf_counter()
         simulate(fmu, name.split("_")[1], relative_tolerance=1e-6)
     elif name == "cosim_1khz":
+        from ..robot.trajectory import Trajectory, Waypoint
         from .cablar import feedforward, run_cosim
-        from .trajectory import Trajectory, Waypoint
 
         fmu = cablar_fmu(fmu_dir=fmu_dir)
         trajectory = Trajectory([Waypoint((0.4, -2.5, 1.36)), Waypoint((0.4, -2.45, 1.38), duration_s=0.5)],
@@ -73,7 +73,7 @@ def _case(name: str, fmu_dir: Path, work: Path) -> dict:
 
 
 def _in_subprocess(name: str, fmu_dir: Path, work: Path) -> dict:
-    code = ("import json, sys; from pathlib import Path; from cablerobots.bench import _case; "
+    code = ("import json, sys; from pathlib import Path; from cablerobots.studies.bench import _case; "
             f"print(json.dumps(_case({name!r}, Path({str(fmu_dir)!r}), Path({str(work)!r}))))")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     if done.returncode != 0:
@@ -84,7 +84,7 @@ def _in_subprocess(name: str, fmu_dir: Path, work: Path) -> dict:
 
 def run(out: Path | str = "results/bench", fmu_dir: Path | str = "fmus", repeat: int = 3,
         cases: list[str] | None = None) -> pd.DataFrame:
-    from .output import save_figure, write_csv, write_json
+    from ..output import save_figure, write_csv, write_json
 
     out, fmu_dir = Path(out), Path(fmu_dir)
     work = out / "work"
