@@ -4,12 +4,20 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 JOBS   ?= 2
+# Oldest Python the pinned set installs on (requires-python in pyproject.toml says the same).
+MIN_PYTHON := 3.11
+# Non-empty (a one-line message) when a new venv would be made with a Python older than that.
+PYTHON_TOO_OLD = $(shell test -x $(BIN)/python || $(PYTHON) -c 'import sys; \
+	print("" if sys.version_info >= ($(subst .,$(comma),$(MIN_PYTHON)),) else \
+	"CableRobots needs Python >= $(MIN_PYTHON); $(PYTHON) is %d.%d (try make setup PYTHON=python$(MIN_PYTHON))" % sys.version_info[:2])')
+comma := ,
 
 .PHONY: setup fmus test demo lint clean
 
 setup: $(STAMP)
 
 $(STAMP): requirements.lock pyproject.toml
+	$(if $(PYTHON_TOO_OLD),$(error $(PYTHON_TOO_OLD)))
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --only-binary=:all: -r requirements.lock
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .

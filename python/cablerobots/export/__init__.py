@@ -169,10 +169,14 @@ def _build_lock(target: Path) -> Iterator[None]:
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
-def ensure_fmu(library: str | Path, model: str, out_dir: str | Path, backend: str = "auto",
+def ensure_fmu(library: str | Path, model: str, out_dir: str | Path | None = None, backend: str = "auto",
                modifiers: Mapping[str, Any] | None = None,
                progress: Callable[[str], None] | None = None) -> Path:
-    """The FMU of ``model``, rebuilt only when it is missing or stale."""
+    """The FMU of ``model`` in ``out_dir`` (default: :func:`cablerobots.library.default_fmu_dir`),
+    rebuilt only when it is missing or stale."""
+    from ..library import resolve_fmu_dir
+
+    out_dir = resolve_fmu_dir(out_dir)
     return export_fmu(library, model, out_dir, backend, modifiers=modifiers, force=False, progress=progress)
 
 

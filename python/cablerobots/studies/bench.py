@@ -20,6 +20,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..library import FMUS_HELP, resolve_fmu_dir
+
 # name -> (group, description)
 CASES = {
     "export_sag": ("export", "export SagTest (builtin backend, forced rebuild)"),
@@ -82,11 +84,11 @@ def _in_subprocess(name: str, fmu_dir: Path, work: Path) -> dict:
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
-def run(out: Path | str = "results/bench", fmu_dir: Path | str = "fmus", repeat: int = 3,
+def run(out: Path | str = "results/bench", fmu_dir: Path | str | None = None, repeat: int = 3,
         cases: list[str] | None = None) -> pd.DataFrame:
     from ..output import save_figure, write_csv, write_json
 
-    out, fmu_dir = Path(out), Path(fmu_dir)
+    out, fmu_dir = Path(out), resolve_fmu_dir(fmu_dir)
     work = out / "work"
     rows = []
     for name in cases or list(CASES):
@@ -138,7 +140,7 @@ def _command(args: argparse.Namespace) -> int:
 def add_command(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="benchmarks: export stages, ME vs CS, the 1 kHz closed loop")
     p.add_argument("--out", default="results/bench")
-    p.add_argument("--fmus", default="fmus")
+    p.add_argument("--fmus", help=FMUS_HELP)
     p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--case", action="append", choices=list(CASES), help="only this case (repeatable)")
     p.set_defaults(func=_command)

@@ -27,6 +27,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError, SimulationError
+from ..library import FMUS_HELP
 from ..robot.geometry import NOMINAL_PLANE_X_M, CablarGeometry
 from ..robot.trajectory import Trajectory
 
@@ -49,7 +50,7 @@ class CablarRun:
     summary: dict
 
 
-def cablar_fmu(nelm: int = 5, rule: str = "paper", fmu_dir: Path | str = "fmus", backend: str = "auto",
+def cablar_fmu(nelm: int = 5, rule: str = "paper", fmu_dir: Path | str | None = None, backend: str = "auto",
                library: Path | None = None, progress: Callable[[str], None] | None = None) -> Path:
     """The CABLAR FMU for ``nelm`` elements per cable and a stiffness rule, built when needed."""
     from ..export import ensure_fmu
@@ -323,7 +324,7 @@ def plot_cables(results: pd.DataFrame, path: Path, title: str) -> Path:
 
 
 def run(trajectory_file: Path | str | None = None, rule: str = "paper", nelm: int = 5, mode: str = "cs",
-        out: Path | str = "results/cablar", fmu_dir: Path | str = "fmus", backend: str = "auto",
+        out: Path | str = "results/cablar", fmu_dir: Path | str | None = None, backend: str = "auto",
         progress: bool = True) -> CablarRun:
     """The whole study; writes results.csv, fig7/8/9 PNGs and summary.json into ``out``."""
     from ..output import write_csv, write_json
@@ -403,6 +404,6 @@ def add_command(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--nelm", type=int, default=5, help="elements per cable (default 5)")
     p.add_argument("--mode", default="cs", choices=MODES, help="me, cs or cosim (closed loop at 1 kHz)")
     p.add_argument("--out", default="results/cablar", help="output directory")
-    p.add_argument("--fmus", default="fmus", help="where FMUs are built")
+    p.add_argument("--fmus", help=FMUS_HELP)
     p.add_argument("--backend", default="auto", choices=["auto", "builtin", "openmodelica"])
     p.set_defaults(func=_command)

@@ -7,20 +7,23 @@ import argparse
 import sys
 from pathlib import Path
 
+from ..library import FMUS_HELP
+
 
 def _say(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
 
 
-def run(out: Path, fmu_dir: Path, backend: str = "auto", rules: tuple[str, ...] = ("paper", "series"),
+def run(out: Path, fmu_dir: Path | None = None, backend: str = "auto", rules: tuple[str, ...] = ("paper", "series"),
         mode: str = "cs") -> int:
     """Returns 0 when every check passed, 1 otherwise (the report is written either way)."""
     from ..export import ensure_fmu
-    from ..library import default_library, example_models
+    from ..library import default_library, example_models, resolve_fmu_dir
     from . import cablar, sag
     from .report import write_report
 
     library = default_library()
+    fmu_dir = resolve_fmu_dir(fmu_dir)
     models = example_models(library)
     fmus = []
     for i, model in enumerate(models, 1):
@@ -46,7 +49,7 @@ def run(out: Path, fmu_dir: Path, backend: str = "auto", rules: tuple[str, ...] 
 def add_command(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("demo", help="the main job: build the FMUs, run the studies, write the report")
     p.add_argument("--out", default="results", help="results directory")
-    p.add_argument("--fmus", default="fmus", help="where the FMUs are built")
+    p.add_argument("--fmus", help=FMUS_HELP)
     p.add_argument("--backend", default="auto", choices=["auto", "builtin", "openmodelica"])
     p.add_argument("--mode", default="cs", choices=["me", "cs", "cosim"], help="how to run CABLAR")
-    p.set_defaults(func=lambda a: run(Path(a.out), Path(a.fmus), a.backend, mode=a.mode))
+    p.set_defaults(func=lambda a: run(Path(a.out), a.fmus, a.backend, mode=a.mode))

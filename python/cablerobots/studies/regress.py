@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
+from ..library import FMUS_HELP
 
 DEFAULT_RTOL = 1e-3
 DEFAULT_ATOL = 1e-9
@@ -118,7 +119,7 @@ def plot(model: str, result: pd.DataFrame, reference: pd.DataFrame, path: Path, 
 
 def run(models: list[str] | None = None, out: Path | str = "results/regress", references: Path | None = None,
         mode: str = "me", update: bool = False, rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
-        fmu_dir: Path | str = "fmus", backend: str = "auto") -> tuple[pd.DataFrame, bool]:
+        fmu_dir: Path | str | None = None, backend: str = "auto") -> tuple[pd.DataFrame, bool]:
     """Compare (or with ``update``, rewrite) the references; returns the table and whether all passed."""
     from ..export import ensure_fmu
     from ..library import default_library, example_models
@@ -179,6 +180,6 @@ def add_command(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--update", action="store_true", help="rewrite the reference results from this run")
     p.add_argument("--rtol", type=float, default=DEFAULT_RTOL, help="allowed error relative to each output's magnitude")
     p.add_argument("--atol", type=float, default=DEFAULT_ATOL, help="floor of that magnitude")
-    p.add_argument("--fmus", default="fmus")
+    p.add_argument("--fmus", help=FMUS_HELP)
     p.add_argument("--backend", default="auto", choices=["auto", "builtin", "openmodelica"])
     p.set_defaults(func=_command)

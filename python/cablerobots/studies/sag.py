@@ -20,6 +20,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError, SimulationError
+from ..library import FMUS_HELP
 from ..tables import sag_table
 
 SAG_MODEL = "CableRobots.Examples.SagTest"
@@ -44,7 +45,7 @@ class FitResult:
     start: dict[str, float] = field(default_factory=dict)
 
 
-def sag_fmu(nelm: int = DEFAULT_NELM, fmu_dir: Path | str = "fmus", backend: str = "auto",
+def sag_fmu(nelm: int = DEFAULT_NELM, fmu_dir: Path | str | None = None, backend: str = "auto",
             library: Path | None = None) -> Path:
     """The SagTest FMU for ``nelm`` elements, built when missing or stale."""
     from ..export import ensure_fmu
@@ -200,7 +201,7 @@ class SagReport:
 
 
 def run(nelm: int = DEFAULT_NELM, out: Path | str = "results/sag", fit: bool = False, mode: str = "cs",
-        fmu_dir: Path | str = "fmus", backend: str = "auto", progress: bool = True) -> SagReport:
+        fmu_dir: Path | str | None = None, backend: str = "auto", progress: bool = True) -> SagReport:
     """The whole study: (fit,) simulate the nine lengths, write sag.csv, sag.png, summary.json."""
     from ..output import write_csv, write_json
 
@@ -272,6 +273,6 @@ def add_command(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default="results/sag", help="output directory")
     p.add_argument("--fit", action="store_true", help="fit cRot and mSpec (global) to the experiment first")
     p.add_argument("--mode", default="cs", choices=["me", "cs"], help="FMI mode (default cs)")
-    p.add_argument("--fmus", default="fmus", help="where FMUs are built")
+    p.add_argument("--fmus", help=FMUS_HELP)
     p.add_argument("--backend", default="auto", choices=["auto", "builtin", "openmodelica"])
     p.set_defaults(func=_command)
