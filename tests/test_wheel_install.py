@@ -37,8 +37,8 @@ SHORT_MOVE = "x,y,z,duration_s\n0,-2.5,1.36,\n0,-2.3,1.42,1.0\n"
 def _run(cmd: list[str], cwd: Path, env: dict | None = None, check: bool = True) -> subprocess.CompletedProcess:
     done = subprocess.run([str(c) for c in cmd], cwd=cwd, env=env, capture_output=True, text=True, timeout=900)
     if check and done.returncode != 0:
-        pytest.fail(f"{' '.join(map(str, cmd))} exited {done.returncode}:\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}",
-                    pytrace=False)
+        command = " ".join(map(str, cmd))
+        pytest.fail(f"{command} exited {done.returncode}:\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}", pytrace=False)
     return done
 
 
