@@ -206,6 +206,15 @@ CASES = [
          lambda t: {"y": 2 * t + 5, "z": 5 + 0 * t}),
     Case("integer_and_boolean_parameters", "IntegerBooleanParameters",
          lambda t: {"x": np.exp(-3 * t), "y": 3 * np.exp(-3 * t)}),
+    Case("end_in_subscripts", "EndSubscripts",
+         lambda t: {"last": 4 * np.exp(-4 * t), "beforeLast": 3 * np.exp(-3 * t), "tail[1]": 3 * np.exp(-3 * t),
+                    "tail[2]": 4 * np.exp(-4 * t), "corner": 6 * t, "nested": 2 * np.exp(-2 * t)}),
+    Case("conditions_known_at_translation_select_their_branch", "ConditionalComprehension",
+         lambda t: {"shifted[1]": 2 * np.exp(-t), "shifted[3]": 4 * np.exp(-t), "shifted[4]": 0 * t,
+                    "diff[1]": np.exp(-t), "diff[2]": np.exp(-t), "diff[4]": np.exp(-t), "chosen": np.exp(-t)}),
+    Case("enumeration_declared_in_the_model", "EnumInModel",
+         lambda t: {"p.x": np.exp(-2 * t), "q.x": np.exp(-0.5 * t), "r.x": np.exp(-t),
+                    "w[1]": 1 + 0 * t, "w[2]": np.exp(-t), "w[3]": np.exp(-3 * t)}),
 ]
 
 

@@ -55,14 +55,6 @@ equation
   b*a = 1;
 end NonlinearLoop;
 """, UnsupportedConstructError, r"nonlinear algebraic loop .* for a, b", 7),
-    "EndSubscript": ("""model EndSubscript
-  Real x[3](each start = 1, each fixed = true);
-  Real y;
-equation
-  der(x) = -x;
-  y = x[end];
-end EndSubscript;
-""", UnsupportedConstructError, r"subscript 0 .*`end`", 6),
     "ExternalFunction": ("""model ExternalFunction
   function ext
     input Real u;

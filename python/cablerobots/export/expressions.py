@@ -366,18 +366,22 @@ class Evaluator:
         raise self.unsupported(f"binary operator {op}", node)
 
     def _eval_If(self, body, scope, node):
-        branches = body["branches"]
-        result = self.eval(body["else_branch"], scope)
-        for cond_node, value_node in reversed(branches):
-            cond = self.scalar(cond_node, scope)
-            number = to_number(cond)
-            if number is not None:
-                if number:
-                    result = self.eval(value_node, scope)
-                continue
-            value = self.eval(value_node, scope)
-            result = _elementwise(lambda a, b, c=cond: _if_else(c, a, b), value, result)
-        return result
+        return self._if_chain(body["branches"], body["else_branch"], scope)
+
+    def _if_chain(self, branches: list, else_node: Any, scope: Scope) -> Array:
+        """Conditions known at translation time (parameters, loop indices) select their
+        branch before the others are evaluated: the branch not taken may be invalid, like
+        ``u[i+1]`` for the last ``i`` in ``{if i == n then 0 else u[i+1] for i in 1:n}``."""
+        if not branches:
+            return self.eval(else_node, scope)
+        cond_node, value_node = branches[0]
+        cond = self.scalar(cond_node, scope)
+        number = to_number(cond)
+        if number is not None:
+            return self.eval(value_node, scope) if number else self._if_chain(branches[1:], else_node, scope)
+        value = self.eval(value_node, scope)
+        rest = self._if_chain(branches[1:], else_node, scope)
+        return _elementwise(lambda a, b: _if_else(cond, a, b), value, rest)
 
     # -- calls -----------------------------------------------------------------------------
     def _eval_BuiltinCall(self, body, scope, node):
@@ -711,9 +715,6 @@ class Evaluator:
         return self._check_index(i, size, node)
 
     def _check_index(self, i: int, size: int, node) -> int:
-        if i == 0:
-            raise self.unsupported(
-                "subscript 0 (rumoca 0.9.13 lowers `end` to 0: write the index explicitly)", node)
         if not 1 <= i <= size:
             raise ExportError(f"subscript {i} out of range 1..{size} ({self.where(node)})")
         return i - 1

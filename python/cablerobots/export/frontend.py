@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import CableRobotsError, ExportError, InputError
+from .source_rewrite import rewrite_end_subscripts
 
 RUMOCA_VERSION = "0.9.13"
 
@@ -188,7 +189,8 @@ def flatten(library: Path | str, model: str, modifiers: dict[str, Any] | None = 
             f"rumoca {rumoca.version()} is installed, the builtin backend needs exactly "
             f"{RUMOCA_VERSION} (its DAE format is internal)"
         )
-    texts = {p: p.read_text(encoding="utf-8", errors="replace") for p in files}
+    # The texts rumoca reads: the user's files with `end` subscripts made explicit (same lines).
+    texts = {p: rewrite_end_subscripts(p.read_text(encoding="utf-8", errors="replace")) for p in files}
     with tempfile.TemporaryDirectory(prefix="cablerobots-rumoca-") as tmp:
         # A folder of its own: rumoca also reads every sibling .mo file of what it loads.
         isolated = Path(tmp) / "lib"
@@ -200,6 +202,9 @@ def flatten(library: Path | str, model: str, modifiers: dict[str, Any] | None = 
         else:
             shutil.copy2(library, isolated / library.name)
             load = isolated / library.name
+        for path, text in texts.items():
+            copy = isolated / path.relative_to(library.parent)
+            copy.write_text(text, encoding="utf-8")
         target = model
         if modifiers:
             # The wrapper sits beside the library's classes, where rumoca finds them.

@@ -221,7 +221,13 @@ class Translator:
             return self.param_value[name]
         if name in self._param_entries:
             return self._resolve_parameter(name)
-        return None
+        return self._enum_literal(name)
+
+    def _enum_literal(self, name: str) -> Array | None:
+        """An enumeration literal (``Species.A``, also of a type declared inside the model) as
+        its ordinal, which is how it indexes arrays and compares."""
+        ordinal = (self.dae.get("enum_literal_ordinals") or {}).get(name)
+        return None if ordinal is None else arr(int(ordinal))
 
     def _resolve_parameter(self, name: str) -> Array:
         if name in self.param_value:
@@ -236,7 +242,10 @@ class Translator:
         self._resolving.add(name)
         try:
             dims = _dims(entry)
-            value = self._binding_eval.eval(entry["start"]) if entry.get("start") is not None else arr(0.0)
+            binding = entry.get("start")
+            if binding is None:  # rumoca 0.9.13 drops enumeration-valued bindings from the DAE
+                binding = ((self.front.flat.get("variables") or {}).get(name) or {}).get("start")
+            value = self._binding_eval.eval(binding) if binding is not None else arr(0.0)
             if not dims and to_number(value[()]) is not None:
                 value = self._unfolded_binding(name, value)
             value = _broadcast(value, dims, name, self.where(entry))
@@ -414,7 +423,8 @@ class Translator:
         self.env[name] = np.array(syms, dtype=object).reshape(dims) if dims else arr(syms[0])
 
     def _env_lookup(self, name: str) -> Array | None:
-        return self.env.get(name)
+        found = self.env.get(name)
+        return found if found is not None else self._enum_literal(name)
 
     # -- equations -------------------------------------------------------------------------
     def _der(self, value: Array, node: Any) -> Array:
