@@ -212,6 +212,11 @@ CASES = [
     Case("conditions_known_at_translation_select_their_branch", "ConditionalComprehension",
          lambda t: {"shifted[1]": 2 * np.exp(-t), "shifted[3]": 4 * np.exp(-t), "shifted[4]": 0 * t,
                     "diff[1]": np.exp(-t), "diff[2]": np.exp(-t), "diff[4]": np.exp(-t), "chosen": np.exp(-t)}),
+    Case("nonlinear_algebraic_loops_by_newton", "NonlinearLoops",
+         lambda t: {"x": np.exp(-t), "a": np.exp(-t), "b": 2 * np.exp(-t), "y": np.exp(-t / 2),
+                    "z": np.exp(-t / 2)}),
+    Case("der_of_algebraic_variable_by_index_reduction", "DerOfAlgebraic",
+         lambda t: {"x": np.exp(-t), "y": 2 * np.exp(-t) + t, "z": 1 - 2 * np.exp(-t)}),
     Case("enumeration_declared_in_the_model", "EnumInModel",
          lambda t: {"p.x": np.exp(-2 * t), "q.x": np.exp(-0.5 * t), "r.x": np.exp(-t),
                     "w[1]": 1 + 0 * t, "w[2]": np.exp(-t), "w[3]": np.exp(-3 * t)}),
@@ -287,3 +292,15 @@ def test_integer_and_boolean_parameters_are_constants_that_refuse_start_values(m
     assert found["fast"].variability == "constant"
     with pytest.raises(InputError, match="start value of n cannot be set"):
         models.simulate("IntegerBooleanParameters", None, "me", stop_time=1.0, start_values={"n": 4})
+
+
+def test_newton_that_does_not_converge_stops_the_simulation_with_fmi2error(models):
+    """a*a = 1 - t has no real root after t = 1: the unrolled Newton iteration reports it
+    through the FMU's status instead of returning a wrong number."""
+    from cablerobots.errors import CableRobotsError
+
+    for mode in ("me", "cs"):
+        with pytest.raises(CableRobotsError, match="did not converge|fmi2Error|failed"):
+            models.simulate("NewtonFails", None, mode, stop_time=2.0, outputs=["a"])
+    early = models.simulate("NewtonFails", None, "me", stop_time=0.9, outputs=["a"])
+    assert_close(early["a"], np.sqrt(1 - early["time"]), 1e-6, "NewtonFails before t = 1")

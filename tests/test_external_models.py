@@ -67,3 +67,16 @@ def test_external_model_matches_its_reference_in_me_and_cs(folder, tmp_path):
                 failures.append(f"{mode} {name}: {worst:.3g} x the tolerance")
     assert not failures, f"{folder.name}: " + "; ".join(failures)
 
+
+
+def test_corpus_has_at_least_twenty_continuous_third_party_models():
+    """The issue's bar: 20 continuous models from public sources (none skipped), each naming its
+    source and licence at the top."""
+    folders = _folders()
+    cases = {f.name: load_case(f) for f in folders}
+    continuous = [n for n, c in cases.items() if not getattr(c, "EVENTS", False) and not getattr(c, "SKIP", None)]
+    assert len(continuous) >= 20, f"{len(continuous)} continuous models in tests/external: {continuous}"
+    for folder in folders:
+        head = (folder / f"{folder.name}.mo").read_text().splitlines()[:8]
+        assert any(line.startswith("// Source: ") for line in head), f"{folder.name}: no source line"
+        assert any(line.startswith("// Licence: ") for line in head), f"{folder.name}: no licence line"

@@ -28,16 +28,15 @@ equation
   end when;
 end WhenClause;
 """, UnsupportedConstructError, r"when-clause `when x < 0.5`", 5),
-    "DerNonState": ("""model DerNonState
+    "DerOfInput": ("""model DerOfInput
+  input Real u;
   Real x(start = 1, fixed = true);
   Real y;
-  Real z;
 equation
   der(x) = -x;
-  y = 2*x + time;
-  z = der(y);
-end DerNonState;
-""", UnsupportedConstructError, r"der\(\) of a non-state", 7),
+  y = der(u);
+end DerOfInput;
+""", UnsupportedConstructError, r"der\(\) of an expression of input u .*no input derivatives", 6),
     "PreOperator": ("""model PreOperator
   Real x(start = 1, fixed = true);
   discrete Real d(start = 0);
@@ -45,16 +44,6 @@ equation
   der(x) = -x + pre(d);
 end PreOperator;
 """, UnsupportedConstructError, r"pre\(\)", 5),
-    "NonlinearLoop": ("""model NonlinearLoop
-  Real x(start = 1, fixed = true);
-  Real a;
-  Real b;
-equation
-  der(x) = -a;
-  a*a + b = x + 2;
-  b*a = 1;
-end NonlinearLoop;
-""", UnsupportedConstructError, r"nonlinear algebraic loop .* for a, b", 7),
     "ExternalFunction": ("""model ExternalFunction
   function ext
     input Real u;
@@ -176,7 +165,7 @@ def _cli(*args: str) -> subprocess.CompletedProcess:
                           timeout=120, check=False)
 
 
-@pytest.mark.parametrize("name", ["Event", "SyntaxError", "NonlinearLoop"])
+@pytest.mark.parametrize("name", ["Event", "SyntaxError", "DelayOperator"])
 def test_cli_export_of_unsupported_model_fails_with_one_line_and_no_fmu(tmp_path, name):
     source, _, _, line = CASES[name]
     library = tmp_path / f"{name}.mo"

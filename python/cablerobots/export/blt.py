@@ -4,8 +4,8 @@ Given residuals r_i(v) = 0 in unknowns v (CasADi SX scalars), find an assignment
 unknown per equation (maximum bipartite matching), order the equations into strongly
 connected blocks (Tarjan; block lower triangular form) and solve each block for its
 unknowns in terms of everything computed before it. Blocks that are linear in their
-unknowns are solved symbolically; a nonlinear algebraic loop is refused with the
-equations that form it.
+unknowns are solved symbolically; nonlinear ones by an unrolled Newton iteration
+(:mod:`.nonlinear`, with tearing).
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import maximum_bipartite_matching
 
 from ..errors import ExportError, UnsupportedConstructError
+from . import nonlinear
 
 # Linear blocks up to this size are solved symbolically; larger ones would bloat the C code.
 MAX_SYMBOLIC_BLOCK = 24
@@ -111,6 +112,28 @@ def sort_blocks(rows: list[list[int]], assignment: np.ndarray) -> list[Block]:
     return order
 
 
+@dataclass
+class NonlinearLoop:
+    """A nonlinear block solved by Newton: its convergence condition and a description."""
+
+    converged: ca.SX
+    description: str
+
+
+def _nonlinear_block(residuals, block: Block, unknowns, names, equations, system, guesses, loops) -> list:
+    if len(block.unknowns) > MAX_SYMBOLIC_BLOCK:
+        raise UnsupportedConstructError(
+            f"unsupported Modelica construct: a nonlinear algebraic loop of {len(block.unknowns)} unknowns "
+            f"in {system} (at most {MAX_SYMBOLIC_BLOCK}): {describe(equations, block.equations)}")
+    start = [guesses[j] if guesses is not None and guesses[j] is not None else 0.0 for j in block.unknowns]
+    solved = nonlinear.solve_block(residuals, [unknowns[j] for j in block.unknowns], start)
+    if loops is not None:
+        loops.append(NonlinearLoop(solved.converged, (
+            f"nonlinear algebraic loop in {system} for {', '.join(names[j] for j in block.unknowns[:6])} "
+            f"({describe(equations, block.equations)})")))
+    return solved.values
+
+
 def describe(equations: list[Equation], ids: list[int], limit: int = 4) -> str:
     parts = [f"{equations[i].origin} ({equations[i].where})" for i in ids[:limit]]
     more = f" and {len(ids) - limit} more" if len(ids) > limit else ""
@@ -123,9 +146,15 @@ def solve(
     names: list[str],
     system: str,
     on_unmatched: Callable[[list[int], list[int]], None] | None = None,
+    guesses: list | None = None,
+    loops: list[NonlinearLoop] | None = None,
 ) -> list[ca.SX]:
     """Solve ``equations`` for ``unknowns``; returns one expression per unknown in terms of
-    the remaining (known) symbols. ``names`` name the unknowns in error messages."""
+    the remaining (known) symbols. ``names`` name the unknowns in error messages.
+
+    Nonlinear blocks are solved by unrolled Newton iterations (:mod:`.nonlinear`) from
+    ``guesses`` (one start value per unknown; 0 where not given); each is appended to
+    ``loops`` with its convergence condition."""
     if len(equations) != len(unknowns):
         raise ExportError(
             f"{system} is not balanced: {len(equations)} equations for {len(unknowns)} unknowns"
@@ -155,10 +184,12 @@ def solve(
         v = ca.vertcat(*block_vars)
         jac = ca.jacobian(residual, v)
         if ca.depends_on(jac, v):
-            raise UnsupportedConstructError(
-                f"unsupported Modelica construct: a nonlinear algebraic loop in {system} for "
-                f"{', '.join(names[j] for j in block.unknowns[:6])}: {describe(equations, block.equations)}"
-            )
+            values = _nonlinear_block([residual[i] for i in range(residual.numel())],
+                                      block, unknowns, names, equations, system, guesses, loops)
+            for var_index, value in zip(block.unknowns, values):
+                solution[var_index] = value
+                known[unknowns[var_index].name()] = value
+            continue
         if len(block_vars) > MAX_SYMBOLIC_BLOCK:
             raise UnsupportedConstructError(
                 f"unsupported Modelica construct: a linear algebraic loop of {len(block_vars)} "

@@ -22,7 +22,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ExportError, UnsupportedConstructError
-from . import blt
+from . import blt, index_reduction
 from .expressions import UNSUPPORTED_BUILTINS, Array, Evaluator, TupleValue, arr, scalars, to_number
 from .frontend import FrontEndResult
 
@@ -117,6 +117,10 @@ class Translator:
         self.xd_env: dict[str, Array] = {}
         self.state_start_nodes: list[tuple[dict, str]] = []
         self._der_vectors: tuple | None = None  # (x, der(x), z and u, state name -> der symbol)
+        self.dz_syms: dict[str, ca.SX] = {}  # algebraic variable -> its derivative, where der() takes one
+        self.internal_syms: list[ca.SX] = []  # unknowns of index reduction that are no FMU variables
+        self.demoted_starts: dict[str, Any] = {}  # states index reduction made algebraic -> start value
+        self.z_entries: list[dict] = []  # DAE entry of every algebraic scalar
         self._cp_vectors: tuple | None = None  # (calculated parameter symbols, their expressions)
 
     # -- errors ----------------------------------------------------------------------------
@@ -128,17 +132,20 @@ class Translator:
         self._refuse_events()
         self._declare_parameters()
         self._declare_unknowns()
-        equations = self._model_equations()
-        names = [v.name for v in self.variables if v.role == DERIVATIVE] + \
-                [v.name for v in self.variables if v.role in (ALGEBRAIC, OUTPUT)]
-        unknowns = self.xd_syms + self.z_syms
+        equations = self._reduce_index(self._model_equations())
+        names = self._names(DERIVATIVE) + self._names(ALGEBRAIC, OUTPUT) + [s.name() for s in self.internal_syms]
+        unknowns = self.xd_syms + self.z_syms + self.internal_syms
+        loops: list[blt.NonlinearLoop] = []
         solution = blt.solve(equations, unknowns, names, "the model equations",
-                             on_unmatched=lambda e, v: self._explain_singular(equations, e, v, unknowns))
-        nx = len(self.x_syms)
+                             on_unmatched=lambda e, v: self._explain_singular(equations, e, v, unknowns),
+                             guesses=[0.0] * len(self.xd_syms) + self.z_starts + [0.0] * len(self.internal_syms),
+                             loops=loops)
+        nx, nz = len(self.x_syms), len(self.z_syms)
         xdot = ca.vertcat(*solution[:nx]) if nx else ca.SX(0, 1)
-        z = ca.vertcat(*solution[nx:]) if solution[nx:] else ca.SX(0, 1)
+        z = ca.vertcat(*solution[nx:nx + nz]) if nz else ca.SX(0, 1)
         init = self._initialisation(equations)
-        assertions = self._assertions(dict(zip([s.name() for s in unknowns], solution)))
+        assertions = self._assertions(dict(zip([s.name() for s in unknowns], solution))) + \
+            [self._convergence_assertion(loop) for loop in loops]
         return OdeModel(
             name=self.front.model,
             description=self.front.description,
@@ -322,6 +329,7 @@ class Translator:
         dae = self.dae
         self.xs_syms: list[ca.SX] = []
         self.start_exprs: list[Any] = []
+        self.z_starts: list[Any] = []  # start values of the algebraic variables
         start_eval = Evaluator(self._env_lookup, dae.get("functions") or {}, self.sources)
         states = []
         for name, entry in (dae.get("x") or {}).items():
@@ -412,15 +420,30 @@ class Translator:
                 f"unsupported Modelica construct: time-varying {vtype} variable {name} "
                 f"({self.where(entry)}); the builtin backend supports Real variables only")
         syms = []
-        for n in _scalar_names(name, dims):
+        for n, start in zip(_scalar_names(name, dims), self._algebraic_starts(name, entry, dims)):
             sym = ca.SX.sym(n)
             syms.append(sym)
+            self.z_starts.append(start)
+            self.z_entries.append(entry)
             self.variables.append(ScalarVariable(
                 n, role, unit=entry.get("unit"), description=entry.get("description"),
                 index=len(self.z_syms), min=_num(entry.get("min")), max=_num(entry.get("max")),
                 nominal=_num(entry.get("nominal"))))
             self.z_syms.append(sym)
         self.env[name] = np.array(syms, dtype=object).reshape(dims) if dims else arr(syms[0])
+
+    def _algebraic_starts(self, name: str, entry: dict, dims: list[int]) -> list:
+        """Start values of an algebraic variable (Newton's first guess in a nonlinear loop):
+        numbers or expressions in the parameters; 0 where none is given or it is not one."""
+        count = int(np.prod(dims)) if dims else 1
+        if entry.get("start") is None:
+            return [0.0] * count
+        try:
+            value = _broadcast(Evaluator(self._binding_lookup, self.dae.get("functions") or {},
+                                         self.sources).eval(entry["start"]), dims, name, self.where(entry))
+        except (ExportError, KeyError, IndexError, TypeError, ValueError):
+            return [0.0] * count
+        return [v if to_number(v) is not None or isinstance(v, ca.SX) else 0.0 for v in scalars(value)]
 
     def _env_lookup(self, name: str) -> Array | None:
         found = self.env.get(name)
@@ -442,13 +465,20 @@ class Translator:
             if isinstance(e, ca.SX) and e.is_symbolic() and e.name() in derivative_of:
                 out[idx] = derivative_of[e.name()]  # der(state): the common case
                 continue
-            if z.numel() and ca.depends_on(e, z):
+            u = [s for s in self.u_syms if ca.depends_on(e, s)]
+            if u:
                 raise UnsupportedConstructError(
-                    f"unsupported Modelica construct: der() of a non-state expression "
+                    f"unsupported Modelica construct: der() of an expression of input {u[0].name()} "
                     f"`{self.sources.text(_span_of(node)) or e}` ({self._eval.where(node)}); "
-                    "index reduction is not supported: differentiate by hand or make it a state")
+                    "the builtin backend has no input derivatives")
             dt = ca.jacobian(e, self.t)
             out[idx] = (ca.jtimes(e, x, xd) if x.numel() else 0.0) + dt
+            if z.numel() and ca.depends_on(e, z):
+                # der() of algebraic variables: their derivatives are new unknowns, and index
+                # reduction (_reduce_index) finds the equations that determine them.
+                algebraic = [s for s in self.z_syms if ca.depends_on(e, s)]
+                ders = [self.dz_syms.setdefault(s.name(), ca.SX.sym(f"der({s.name()})")) for s in algebraic]
+                out[idx] = out[idx] + ca.jtimes(e, ca.vertcat(*algebraic), ca.vertcat(*ders))
         return out
 
     def _model_equations(self) -> list[blt.Equation]:
@@ -539,10 +569,129 @@ class Translator:
             residual = equations[e].residual
             if not any(ca.depends_on(residual, u) for u in unknowns) and x.numel() and ca.depends_on(residual, x):
                 states = [s.name() for s in ca.symvar(residual) if s.name() in {v.name() for v in self.x_syms}]
+                raise ExportError(
+                    f"the model equations are structurally singular: {equations[e].origin} ({equations[e].where}) "
+                    f"constrains only states ({', '.join(states)}) and index reduction found no equations to "
+                    "differentiate for it (a redundant or conflicting equation?)")
+
+    def _convergence_assertion(self, loop: blt.NonlinearLoop) -> Assertion:
+        """A nonlinear loop's convergence, checked by the FMU like an error-level assert."""
+        runtime = _vec(self.x_syms + self.u_syms + [self.t])
+        condition = ca.SX(loop.converged)
+        return Assertion(condition, f"Newton iteration did not converge: {loop.description}", "error", "",
+                         parameters_only=not ca.depends_on(condition, runtime))
+
+    # -- index reduction -------------------------------------------------------------------
+    def _reduce_index(self, equations: list[blt.Equation]) -> list[blt.Equation]:
+        """Pantelides + dummy derivatives (:mod:`.index_reduction`) where the model
+        differentiates algebraic variables or constrains its states; the states, algebraic
+        variables and FMU roles are updated to the selection. Returns the equations to solve."""
+        if not index_reduction.needed(equations, self.xd_syms + self.z_syms, self.dz_syms):
+            return equations
+        nx = len(self.x_syms)
+        fixed, _ = self._fixed_starts()
+        state_entries = self._state_entries()
+        chains = [index_reduction.Chain(x.name(), [x, xd], index_reduction.state_priority(
+                      state_entries.get(x.name()), 2.0) + (1.0 if x.name() in fixed else 0.0))
+                  for x, xd in zip(self.x_syms, self.xd_syms)]
+        chains += [index_reduction.Chain(z.name(), [z] + ([self.dz_syms[z.name()]] if z.name() in self.dz_syms else []),
+                                         index_reduction.state_priority(entry, 1.0))
+                   for z, entry in zip(self.z_syms, self.z_entries)]
+        sample = {v.name: v.start for v in self.variables
+                  if v.role in (STATE, PARAMETER) and v.start is not None}
+        sample[self.t.name()] = 0.0
+        try:
+            reduction = index_reduction.reduce_index(equations, chains, self.t, self.u_syms, sample)
+        except index_reduction.Singular as err:
+            if self.dz_syms:
+                eq = equations[err.equation] if err.equation < len(equations) else None
+                raise ExportError(
+                    "the model equations are structurally singular: index reduction found no equations to "
+                    f"differentiate for der({', '.join(self.dz_syms)})"
+                    + (f" ({eq.origin}, {eq.where})" if eq else "")) from None
+            return equations  # reported by the solver, which names the equations
+        self._apply_state_selection(chains, reduction, nx)
+        return reduction.equations
+
+    def _apply_state_selection(self, chains, reduction, nx: int) -> None:
+        by_name = {v.name: v for v in self.variables}
+        states = set(reduction.states)
+        for c, k in states:
+            if k > 0:
                 raise UnsupportedConstructError(
-                    f"unsupported Modelica construct: der() of a non-state: {', '.join(states)} is fixed by "
-                    f"an algebraic equation ({equations[e].origin}, {equations[e].where}) and also "
-                    "differentiated; index reduction is not supported")
+                    f"unsupported Modelica construct: index reduction would make {chains[c].syms[k].name()} a state "
+                    "(a variable differentiated twice, index 3); the builtin backend keeps only variables as states")
+        new_x, new_xd, new_xs, new_start = [], [], [], []
+        new_z, new_z_starts, new_z_entries = [], [], []
+        for c in range(nx):
+            x, xd = chains[c].syms[:2]
+            if (c, 0) in states:
+                new_x.append(x), new_xd.append(xd)
+                new_xs.append(self.xs_syms[c]), new_start.append(self.start_exprs[c])
+                continue
+            var = by_name[x.name()]
+            var.role, var.exact_start, var.index = ALGEBRAIC, False, -1
+            self.variables.remove(by_name[f"der({x.name()})"])
+            self.demoted_starts[x.name()] = self.start_exprs[c]
+            new_z.append(x), new_z_starts.append(self.start_exprs[c]), new_z_entries.append({})
+        for j, (z, start, entry) in enumerate(zip(self.z_syms, self.z_starts, self.z_entries)):
+            c = nx + j
+            if (c, 0) in states:
+                var = by_name[z.name()]
+                var.role, var.exact_start = STATE, False
+                self.variables.append(ScalarVariable(f"der({z.name()})", DERIVATIVE, unit=_der_unit(var.unit)))
+                new_x.append(z), new_xd.append(chains[c].syms[1])
+                new_xs.append(ca.SX.sym(f"start({z.name()})")), new_start.append(start)
+            else:
+                new_z.append(z), new_z_starts.append(start), new_z_entries.append(entry)
+        self.x_syms, self.xd_syms, self.xs_syms, self.start_exprs = new_x, new_xd, new_xs, new_start
+        self.z_syms, self.z_starts, self.z_entries = new_z, new_z_starts, new_z_entries
+        placed = {s.name() for s in new_x + new_xd + new_z}
+        self.internal_syms = [chains[c].syms[k] for c, k in reduction.unknowns
+                              if chains[c].syms[k].name() not in placed]
+        position = {x.name(): i for i, x in enumerate(new_x)}
+        z_position = {z.name(): i for i, z in enumerate(new_z)}
+        for var in self.variables:
+            if var.role == STATE:
+                var.index = position[var.name]
+            elif var.role == DERIVATIVE:
+                var.index = var.state_index = position[var.name[4:-1]]
+            elif var.role in (ALGEBRAIC, OUTPUT):
+                var.index = z_position[var.name]
+
+    def _state_entries(self) -> dict[str, dict]:
+        """The DAE entry of every state scalar (for its stateSelect)."""
+        out = {}
+        for name, entry in (self.dae.get("x") or {}).items():
+            for n in _scalar_names(name, _dims(entry)):
+                out[n] = entry
+        return out
+
+    def _fixed_starts(self) -> tuple[set[str], set[int]]:
+        """Scalar names of the states with fixed start values, and the indices of rumoca's
+        initial equations that stand for them (our start equations replace those)."""
+        names, replaced = set(), set()
+        prefix = "fixed start initialization for "
+        for index, eq in enumerate(self.dae.get("initial_equations") or []):
+            origin = eq.get("origin", "")
+            base = origin[len(prefix):] if origin.startswith(prefix) else None
+            entry = (self.dae.get("x") or {}).get(base) if base else None
+            if entry is not None:
+                names.update(_scalar_names(base, _dims(entry)))
+                replaced.add(index)
+        return names, replaced
+
+    def env_scalar(self, name: str) -> ca.SX:
+        """The symbol of a scalar variable by its FMU name (``x`` or ``x[2]``)."""
+        base, _, rest = name.partition("[")
+        value = self.env[base]
+        if rest:
+            value = value[tuple(int(i) - 1 for i in rest[:-1].split(","))]
+        return arr(value)[()]
+
+    def _names(self, *roles: str) -> list[str]:
+        """FMU names of the variables of these roles, in the order of their vector."""
+        return [v.name for v in sorted((v for v in self.variables if v.role in roles), key=lambda v: v.index)]
 
     # -- initialisation --------------------------------------------------------------------
     def _initialisation(self, model_equations: list[blt.Equation]) -> ca.SX:
@@ -551,21 +700,18 @@ class Translator:
         if nx == 0:
             return ca.SX(0, 1)
         evaluator = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources, der=self._init_der)
-        state_names = [v.name for v in self.variables if v.role == STATE]
-        fixed: set[int] = set()
-        replaced: set[int] = set()  # rumoca's fixed-start equations: our start equations replace them
+        state_names = self._names(STATE)
         initial = self.dae.get("initial_equations") or []
-        for index, eq in enumerate(initial):
-            origin = eq.get("origin", "")
-            if origin.startswith("fixed start initialization for "):
-                first, dims = self.x_base.get(origin[len("fixed start initialization for "):], (None, None))
-                if first is not None:
-                    fixed.update(range(first, first + int(np.prod(dims or [1]))))
-                    replaced.add(index)
+        fixed_names, replaced = self._fixed_starts()
+        position = {name: i for i, name in enumerate(state_names)}
+        fixed = {position[n] for n in fixed_names if n in position}
         user_equations = self._equations(initial, self.dae.get("initial_structured_equations") or [],
                                          evaluator, frozenset(replaced))
+        # States that index reduction made algebraic keep their fixed start values.
+        user_equations += [blt.Equation(self.env_scalar(n) - self.demoted_starts[n], f"start value of {n}", "start")
+                           for n in fixed_names if n in self.demoted_starts]
         # Unknowns of the initial system: states, derivatives, algebraics.
-        unknowns = self.x_syms + self.xd_syms + self.z_syms
+        unknowns = self.x_syms + self.xd_syms + self.z_syms + self.internal_syms
         start_eq = [blt.Equation(self.x_syms[i] - self.xs_syms[i], f"start value of {state_names[i]}", "start")
                     for i in range(nx)]
         chosen = sorted(fixed)
@@ -589,10 +735,16 @@ class Translator:
         equations = base + [start_eq[i] for i in sorted(chosen)]
         for i, var in enumerate(v for v in self.variables if v.role == STATE):
             var.exact_start = var.exact_start and i in chosen
-        names = state_names + [f"der({n})" for n in state_names] + \
-            [v.name for v in self.variables if v.role in (ALGEBRAIC, OUTPUT)]
-        solution = blt.solve(equations, unknowns, names, "the initialisation problem")
-        return ca.vertcat(*solution[:nx])
+        names = state_names + [f"der({n})" for n in state_names] + self._names(ALGEBRAIC, OUTPUT) + \
+            [s.name() for s in self.internal_syms]
+        loops: list[blt.NonlinearLoop] = []
+        solution = blt.solve(equations, unknowns, names, "the initialisation problem",
+                             guesses=self.xs_syms + [0.0] * nx + self.z_starts + [0.0] * len(self.internal_syms),
+                             loops=loops)
+        x0 = ca.vertcat(*solution[:nx])
+        for loop in loops:  # a failed Newton iteration leaves no initial state: fmi2Error
+            x0 = ca.if_else(loop.converged, x0, ca.SX.nan(nx, 1))
+        return x0
 
     def _init_der(self, value: Array, node: Any) -> Array:
         """In initial equations der(x) is an unknown like any other."""

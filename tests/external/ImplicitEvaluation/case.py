@@ -3,7 +3,6 @@ from the start value 2 the root is the larger one, y = (-3 + sqrt(9 + 8 t)) / 4.
 
 import numpy as np
 
-SKIP = "a nonlinear algebraic loop: the builtin backend refuses it until its Newton solver lands"
 MODEL = "ImplicitEvaluation.ImplicitEvaluation"
 STOP_TIME = 2.0
 OUTPUTS = ["y"]

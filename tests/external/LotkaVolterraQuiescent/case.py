@@ -3,7 +3,6 @@ x = gamma/delta, y = alpha/beta for all t."""
 
 import numpy as np
 
-SKIP = "a nonlinear algebraic loop: the builtin backend refuses it until its Newton solver lands"
 MODEL = "LotkaVolterraQuiescent.QuiescentModelWithModifications"
 STOP_TIME = 10.0
 OUTPUTS = ["x", "y"]
