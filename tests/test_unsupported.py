@@ -36,7 +36,7 @@ equation
   der(x) = -x;
   y = der(u);
 end DerOfInput;
-""", UnsupportedConstructError, r"der\(\) of an expression of input u .*no input derivatives", 6),
+""", UnsupportedConstructError, r"der\(\) of an expression of input u .*no input derivatives", 7),
     "PreOperator": ("""model PreOperator
   Real x(start = 1, fixed = true);
   discrete Real d(start = 0);

@@ -2,6 +2,8 @@
 
 import numpy as np
 
+SKIP = ("rumoca 0.9.13 rejects the class annotation placed before `initial equation` (OpenModelica accepts it; "
+        "the grammar of the specification puts it last): Modelica syntax error")
 MODEL = "FirstOrderExperiment"
 STOP_TIME = 8.0
 OUTPUTS = ["x"]

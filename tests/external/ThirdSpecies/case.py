@@ -4,6 +4,8 @@ from r = 25, f = 2, w = 4; solve_ivp."""
 
 from scipy.integrate import solve_ivp
 
+SKIP = ("rumoca 0.9.13 cannot resolve an import of an enumeration literal "
+        "(import ...InitializationOptions.FixedPopulation)")
 MODEL = "ThirdSpecies.Examples.ThirdSpecies"
 STOP_TIME = 40.0
 OUTPUTS = ["rabbits.population", "foxes.population", "wolves.population"]
