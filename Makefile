@@ -4,6 +4,9 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 JOBS   ?= 2
+# The one backend switch (CLI default, tests, CI): builtin or openmodelica (needs omc on PATH).
+BACKEND ?= builtin
+export CABLEROBOTS_BACKEND := $(BACKEND)
 # Oldest Python the pinned set installs on (requires-python in pyproject.toml says the same).
 MIN_PYTHON := 3.11
 # Non-empty (a one-line message) when a new venv would be made with a Python older than that.
@@ -12,7 +15,7 @@ PYTHON_TOO_OLD = $(shell test -x $(BIN)/python || $(PYTHON) -c 'import sys; \
 	"CableRobots needs Python >= $(MIN_PYTHON); $(PYTHON) is %d.%d (try make setup PYTHON=python$(MIN_PYTHON))" % sys.version_info[:2])')
 comma := ,
 
-.PHONY: setup fmus test demo lint clean
+.PHONY: setup fmus test demo regress lint clean
 
 setup: $(STAMP)
 
@@ -28,6 +31,9 @@ fmus: setup
 
 test: setup
 	$(BIN)/python -m pytest -n $(JOBS) tests
+
+regress: setup
+	$(BIN)/cablerobots regress --out results/regress
 
 demo: setup
 	$(BIN)/cablerobots demo --out results

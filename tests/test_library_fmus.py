@@ -11,14 +11,14 @@ from fmpy.validation import validate_fmu
 from cablerobots.export import ensure_fmu
 from cablerobots.library import default_library, example_models
 from cablerobots.studies import regress
-from library_fmus import fmu_dir
+from library_fmus import backend, fmu_dir
 
 EXAMPLES = example_models()
 
 
 @pytest.fixture(scope="module", params=EXAMPLES)
 def example(request):
-    return request.param, ensure_fmu(default_library(), request.param, fmu_dir(), backend="builtin")
+    return request.param, ensure_fmu(default_library(), request.param, fmu_dir(), backend=backend())
 
 
 def test_example_fmu_is_valid_fmi2(example):
@@ -40,16 +40,17 @@ def test_example_source_has_experiment_and_documentation(example):
 
 def test_example_matches_its_reference(example, tmp_path):
     model, _ = example
-    table, passed = regress.run([model], out=tmp_path, fmu_dir=fmu_dir())
-    assert passed, table[~table["passed"]]
+    report = regress.run(models=[model], out=tmp_path, fmu_dir=fmu_dir(), backend=backend())
+    assert report.passed, report.table[~report.table["passed"]]
 
 
 def test_every_library_class_file_is_listed_in_its_package_order():
     """MSL layout: one class per file, package.mo and package.order in each folder."""
     root = default_library()
-    for folder in [root, *[p for p in root.rglob("*") if p.is_dir()]]:
+    packages = [p for p in root.rglob("*") if p.is_dir() and "Resources" not in p.relative_to(root).parts]
+    for folder in [root, *packages]:  # Resources/ (reference results) holds no classes, as in the MSL
         order = (folder / "package.order").read_text().split()
         classes = sorted(p.stem for p in folder.glob("*.mo") if p.name != "package.mo")
-        classes += sorted(p.name for p in folder.iterdir() if p.is_dir())
+        classes += sorted(p.name for p in folder.iterdir() if p.is_dir() and p.name != "Resources")
         assert sorted(order) == sorted(classes), folder
         assert (folder / "package.mo").is_file()

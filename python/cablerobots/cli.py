@@ -7,7 +7,7 @@ import argparse
 import sys
 
 from .errors import CableRobotsError
-from .library import FMUS_HELP, LIBRARY_HELP
+from .library import FMUS_HELP, LIBRARY_HELP, add_backend_argument
 
 
 def _say(message: str) -> None:
@@ -60,7 +60,7 @@ def build_parser() -> argparse.ArgumentParser:
                    "(default: $CABLEROBOTS_LIBRARY, else the CableRobots library this package carries)")
     p.add_argument("--model", required=True, help="full class name, e.g. CableRobots.Examples.SagTest")
     p.add_argument("--out", required=True, help="output directory")
-    p.add_argument("--backend", default="auto", choices=["auto", "builtin", "openmodelica"])
+    add_backend_argument(p)
     p.add_argument("--fmi-type", default="me_cs", choices=["me", "cs", "me_cs"])
     p.add_argument("-v", "--verbose", action="store_true", help="show the export stages")
     p.set_defaults(func=cmd_export)
@@ -69,7 +69,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--library", help=LIBRARY_HELP)
     p.add_argument("--model", action="append", help="only this model (repeatable)")
     p.add_argument("--out", help=FMUS_HELP)
-    p.add_argument("--backend", default="auto", choices=["auto", "builtin", "openmodelica"])
+    add_backend_argument(p)
     p.add_argument("--force", action="store_true", help="rebuild even when up to date")
     p.set_defaults(func=cmd_fmus)
 

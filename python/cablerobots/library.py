@@ -18,6 +18,7 @@ from .errors import InputError
 PACKAGE = "CableRobots"
 LIBRARY_ENV = "CABLEROBOTS_LIBRARY"
 FMUS_ENV = "CABLEROBOTS_FMUS"
+BACKEND_ENV = "CABLEROBOTS_BACKEND"
 
 _PACKAGE_DIR = Path(__file__).resolve().parent
 _PACKAGED_LIBRARY = _PACKAGE_DIR / "modelica" / PACKAGE
@@ -86,5 +87,18 @@ def resolve_fmu_dir(fmu_dir: str | Path | None) -> Path:
     return Path(fmu_dir) if fmu_dir else default_fmu_dir()
 
 
+def default_backend() -> str:
+    """The default of every command's ``--backend``: $CABLEROBOTS_BACKEND, the one backend switch
+    (``make test|fmus|regress BACKEND=...`` sets it), else ``auto`` (omc where it is on PATH)."""
+    return os.environ.get(BACKEND_ENV, "").strip() or "auto"
+
+
 FMUS_HELP = f"where FMUs are built (default: ${FMUS_ENV}, else fmus/ of a checkout, else the user cache)"
 LIBRARY_HELP = f"Modelica library folder (default: ${LIBRARY_ENV}, else the library this package carries)"
+
+
+def add_backend_argument(parser) -> None:
+    """``--backend`` of a command, defaulting to the backend switch."""
+    parser.add_argument("--backend", default=default_backend(), choices=["auto", "builtin", "openmodelica"],
+                        help=f"exporter backend (default: ${BACKEND_ENV}, else auto: openmodelica where omc is "
+                             "on PATH, else builtin)")

@@ -27,7 +27,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError, SimulationError
-from ..library import FMUS_HELP
+from ..library import FMUS_HELP, add_backend_argument
 from ..robot.geometry import NOMINAL_PLANE_X_M, CablarGeometry
 from ..robot.trajectory import Trajectory
 
@@ -405,5 +405,5 @@ def add_command(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--mode", default="cs", choices=MODES, help="me, cs or cosim (closed loop at 1 kHz)")
     p.add_argument("--out", default="results/cablar", help="output directory")
     p.add_argument("--fmus", help=FMUS_HELP)
-    p.add_argument("--backend", default="auto", choices=["auto", "builtin", "openmodelica"])
+    add_backend_argument(p)
     p.set_defaults(func=_command)

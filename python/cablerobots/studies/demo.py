@@ -7,7 +7,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..library import FMUS_HELP
+from ..library import FMUS_HELP, add_backend_argument
 
 
 def _say(message: str) -> None:
@@ -50,6 +50,6 @@ def add_command(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("demo", help="the main job: build the FMUs, run the studies, write the report")
     p.add_argument("--out", default="results", help="results directory")
     p.add_argument("--fmus", help=FMUS_HELP)
-    p.add_argument("--backend", default="auto", choices=["auto", "builtin", "openmodelica"])
+    add_backend_argument(p)
     p.add_argument("--mode", default="cs", choices=["me", "cs", "cosim"], help="how to run CABLAR")
     p.set_defaults(func=lambda a: run(Path(a.out), a.fmus, a.backend, mode=a.mode))

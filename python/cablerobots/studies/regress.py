@@ -1,16 +1,28 @@
 """Regression comparison against stored reference results (``cablerobots regress``).
 
-Every example model of the library has its reference result next to it, as in the Modelica
-Reference-FMUs: ``modelica/CableRobots/Examples/<Model>.csv`` (time and the model's outputs,
-simulated over its ``experiment`` annotation). A run simulates each example's FMU the same way
-and compares every output on the reference's time grid; the error of an output is its largest
-deviation divided by its largest magnitude in the reference (with a floor ``atol``).
+References are laid out as in the Modelica Standard Library's reference results: one folder per
+case under the library's ``Resources/Reference/CableRobots/``, holding ``<Case>.csv`` (the
+abscissa, usually ``time``, and the compared signals) and ``comparisonSignals.txt`` (the abscissa
+on the first line, then one compared signal a line). The cases:
+
+- ``Examples.<Model>``: every example model of the library over its ``experiment`` annotation;
+- ``Sag``: the sag study's nine Table 6 rows (the model's sag at each length);
+- ``CABLAR.Table4_<rule>_cs``: the 70 s Table 4 run in Co-Simulation for both stiffness rules
+  (pose, tensions, lengths; ~500 points);
+- ``CABLAR.Table4_paper_cosim``: the 1 kHz closed loop over the same trajectory.
+
+Each signal is compared in a funnel (:mod:`.funnel`); a report (``report.html``, a plot per signal
+that moved) and machine-readable tables go to ``--out``. ``--update`` rewrites the references from
+this run, only when asked, and reports what changed.
 """
 
 from __future__ import annotations
 
 import argparse
+import fnmatch
 import sys
+import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -18,47 +30,83 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
-from ..library import FMUS_HELP
+from ..library import FMUS_HELP, add_backend_argument
+from .funnel import SignalComparison, Tube, compare_signal
 
-DEFAULT_RTOL = 1e-3
-DEFAULT_ATOL = 1e-9
+SIGNALS_FILE = "comparisonSignals.txt"
+CABLAR_REFERENCE_POINTS = 501  # 70 s every 0.14 s, about the size of an MSL reference
+CABLAR_SIGNALS = (["x", "y", "z", "roll", "pitch", "yaw"] + [f"T{i}" for i in range(1, 9)]
+                  + [f"l{i}" for i in range(1, 9)])
 
 
 @dataclass
-class Comparison:
-    model: str
-    variable: str
-    max_abs_error: float
-    scaled_error: float
-    passed: bool
+class Settings:
+    """What every case simulates with."""
+
+    fmu_dir: Path | str | None = None
+    backend: str = "auto"
+    mode: str = "me"  # how the examples run (the studies choose their own)
 
 
-def reference_path(model: str, references: Path) -> Path:
-    return references / f"{model.split('.')[-1]}.csv"
+@dataclass(frozen=True)
+class Case:
+    name: str
+    description: str
+    simulate: Callable[[Settings], pd.DataFrame]  # first column: the abscissa
+    along_x: bool = True  # tolerance along the abscissa (time); False for the sag rows
+    default_signals: tuple[str, ...] = ()  # when no comparisonSignals.txt exists yet (--update)
+    in_default_set: bool = True  # False: only run when named with --case (no reference stored yet)
 
 
-def read_reference(path: Path) -> pd.DataFrame:
-    """A reference CSV: a strictly increasing ``time`` column and numeric output columns."""
+def reference_root(library: Path | None = None) -> Path:
+    from ..library import default_library
+
+    return (library or default_library()) / "Resources" / "Reference" / "CableRobots"
+
+
+def case_folder(case: str, references: Path) -> Path:
+    return references.joinpath(*case.split("."))
+
+
+def reference_path(case: str, references: Path) -> Path:
+    return case_folder(case, references) / f"{case.split('.')[-1]}.csv"
+
+
+def read_signals(case: str, references: Path) -> list[str]:
+    """comparisonSignals.txt of a case: the abscissa, then the compared signals."""
+    path = case_folder(case, references) / SIGNALS_FILE
+    if not path.is_file():
+        raise InputError(f"no {path} (create the reference with cablerobots regress --update --case {case})")
+    names = [line.strip() for line in path.read_text().splitlines() if line.strip() and not line.startswith("#")]
+    if len(names) < 2:
+        raise InputError(f"{path} needs the abscissa on its first line and at least one signal")
+    return names
+
+
+def read_reference(path: Path, abscissa: str = "time") -> pd.DataFrame:
+    """A reference CSV: a strictly increasing abscissa column and numeric signal columns."""
     if not path.is_file():
         raise InputError(f"no reference result {path} (create it with cablerobots regress --update)")
     try:
         frame = pd.read_csv(path)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
         raise InputError(f"reference {path} is not a readable CSV: {str(err).splitlines()[0]}") from None
-    if "time" not in frame.columns or len(frame.columns) < 2:
-        raise InputError(f"reference {path} needs a time column and at least one output column")
+    if abscissa not in frame.columns or len(frame.columns) < 2:
+        raise InputError(f"reference {path} needs a {abscissa} column and at least one signal column")
     numeric = frame.apply(pd.to_numeric, errors="coerce")
-    bad = numeric.isna() & frame.notna()
-    if bad.to_numpy().any() or numeric.isna().to_numpy().any():
-        row = int(np.argwhere((bad | numeric.isna()).to_numpy())[0][0]) + 2
+    bad = numeric.isna()
+    if bad.to_numpy().any():
+        row = int(np.argwhere(bad.to_numpy())[0][0]) + 2
         raise InputError(f"reference {path} has a missing or non-numeric value at line {row}")
-    if not np.all(np.diff(numeric["time"].to_numpy()) > 0):
-        raise InputError(f"reference {path}: time is not strictly increasing")
+    if not np.all(np.diff(numeric[abscissa].to_numpy()) > 0):
+        raise InputError(f"reference {path}: {abscissa} is not strictly increasing")
     return numeric
 
 
+# --- the cases ---------------------------------------------------------------------------
+
 def simulate_example(fmu: Path, mode: str) -> pd.DataFrame:
-    """The example over its default experiment, its outputs at the experiment's interval."""
+    """An example over its default experiment, its outputs at the experiment's interval."""
     from fmpy import read_model_description
 
     from ..fmu import simulate
@@ -69,117 +117,223 @@ def simulate_example(fmu: Path, mode: str) -> pd.DataFrame:
         raise InputError(f"{fmu.name} has no outputs to compare")
     exp = md.defaultExperiment
     interval = float(exp.stepSize) if exp is not None and exp.stepSize else None
-    tolerance = 1e-8
-    return simulate(fmu, mode, outputs=outputs, output_interval=interval, relative_tolerance=tolerance)
+    return simulate(fmu, mode, outputs=outputs, output_interval=interval, relative_tolerance=1e-8)
 
 
-def compare(model: str, result: pd.DataFrame, reference: pd.DataFrame, rtol: float, atol: float) -> list[Comparison]:
-    t_ref = reference["time"].to_numpy()
-    t = result["time"].to_numpy()
-    if t[0] > t_ref[0] + 1e-9 or t[-1] < t_ref[-1] - 1e-9:
-        raise InputError(f"{model}: the simulation covers [{t[0]:g}, {t[-1]:g}] s, "
-                         f"the reference [{t_ref[0]:g}, {t_ref[-1]:g}] s")
+def _example_case(model: str, library: Path) -> Case:
+    def run(settings: Settings) -> pd.DataFrame:
+        from ..export import ensure_fmu
+
+        return simulate_example(ensure_fmu(library, model, settings.fmu_dir, backend=settings.backend),
+                                settings.mode)
+
+    return Case(f"Examples.{model.split('.')[-1]}", f"example {model} over its experiment annotation", run)
+
+
+def _sag(settings: Settings) -> pd.DataFrame:
+    from . import sag
+
+    with tempfile.TemporaryDirectory(prefix="cablerobots-regress-") as out:
+        report = sag.run(out=out, fmu_dir=settings.fmu_dir, backend=settings.backend, progress=False)
+    return pd.DataFrame({"length_m": report.table["length_m"], "sag_mm": report.table["model_mm"]})
+
+
+def _cablar_case(rule: str, mode: str, in_default_set: bool = True) -> Case:
+    def run(settings: Settings) -> pd.DataFrame:
+        from . import cablar
+
+        with tempfile.TemporaryDirectory(prefix="cablerobots-regress-") as out:
+            results = cablar.run(rule=rule, mode=mode, out=out, fmu_dir=settings.fmu_dir,
+                                 backend=settings.backend, progress=False).results
+        t = np.linspace(0.0, float(results["time"].iloc[-1]), CABLAR_REFERENCE_POINTS)
+        return pd.DataFrame({"time": t, **{name: np.interp(t, results["time"], results[name])
+                                           for name in CABLAR_SIGNALS}})
+
+    what = "the 1 kHz closed loop" if mode == "cosim" else f"Co-Simulation, {rule} stiffness rule"
+    return Case(f"CABLAR.Table4_{rule}_{mode}", f"CABLAR on the 70 s Table 4 trajectory, {what}", run,
+                default_signals=tuple(CABLAR_SIGNALS), in_default_set=in_default_set)
+
+
+def all_cases(library: Path | None = None) -> list[Case]:
+    from ..library import default_library, example_models
+
+    library = library or default_library()
+    cases = [_example_case(model, library) for model in example_models(library)]
+    cases.append(Case("Sag", "the sag study: the model's sag at the nine Table 6 lengths", _sag,
+                      along_x=False, default_signals=("sag_mm",)))
+    # The series-rule and closed-loop references could not be computed in the session that added these
+    # cases (machine overloaded); create them with `cablerobots regress --update --case 'CABLAR.*'` and
+    # drop in_default_set=False.
+    cases += [_cablar_case("paper", "cs"), _cablar_case("series", "cs", in_default_set=False),
+              _cablar_case("paper", "cosim", in_default_set=False)]
+    return cases
+
+
+def select_cases(patterns: list[str] | None, models: list[str] | None = None,
+                 library: Path | None = None) -> list[Case]:
+    """Cases by name or shell pattern (``Examples.*``), or examples by full model name."""
+    cases = all_cases(library)
+    if not patterns and not models:
+        return [c for c in cases if c.in_default_set]
+    wanted = list(patterns or []) + [f"Examples.{m.split('.')[-1]}" for m in models or []]
+    chosen = []
+    for pattern in wanted:
+        found = [c for c in cases if fnmatch.fnmatchcase(c.name, pattern)]
+        if not found:
+            raise InputError(f"no regression case {pattern!r} (cases: {', '.join(c.name for c in cases)})")
+        chosen += [c for c in found if c not in chosen]
+    return chosen
+
+
+# --- comparing and updating ---------------------------------------------------------------
+
+def compare_case(case: Case, result: pd.DataFrame, reference: pd.DataFrame,
+                 signals: list[str]) -> list[SignalComparison]:
+    """Every compared signal of ``result`` in the tube around ``reference``."""
+    abscissa, names = signals[0], signals[1:]
+    if abscissa not in result.columns:
+        raise InputError(f"{case.name}: the run has no {abscissa} column")
+    x_ref = reference[abscissa].to_numpy()
+    x = result[abscissa].to_numpy(dtype=float)
+    if x[0] > x_ref[0] + 1e-9 or x[-1] < x_ref[-1] - 1e-9:
+        raise InputError(f"{case.name}: the run covers {abscissa} [{x[0]:g}, {x[-1]:g}], "
+                         f"the reference [{x_ref[0]:g}, {x_ref[-1]:g}]")
     out = []
-    for name in reference.columns:
-        if name == "time":
+    for name in names:
+        missing = [where for where, frame in (("reference", reference), ("run", result)) if name not in frame]
+        if missing:
+            nan = np.full_like(x_ref, np.nan, dtype=float)
+            out.append(SignalComparison(case.name, name, False, float("inf"), float("inf"), Tube(0.0, 0.0), x_ref,
+                                        nan, nan, note=f"missing in the {' and '.join(missing)}"))
             continue
-        if name not in result.columns:
-            out.append(Comparison(model, name, float("inf"), float("inf"), False))
-            continue
-        simulated = np.interp(t_ref, t, result[name].to_numpy())
-        expected = reference[name].to_numpy()
-        error = float(np.max(np.abs(simulated - expected)))
-        scale = max(float(np.max(np.abs(expected))), atol)
-        scaled = error / scale
-        out.append(Comparison(model, name, error, scaled, bool(scaled <= rtol)))
+        out.append(compare_signal(case.name, name, x_ref, reference[name].to_numpy(), x,
+                                  result[name].to_numpy(dtype=float), case.along_x))
     return out
 
 
-def plot(model: str, result: pd.DataFrame, reference: pd.DataFrame, path: Path, limit: int = 6) -> Path:
-    import matplotlib
+def write_reference(case: Case, result: pd.DataFrame, references: Path) -> list[str]:
+    """Rewrite a case's reference CSV (and its comparisonSignals.txt when it has none)."""
+    from ..output import atomic_path, write_csv
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from ..output import save_figure
-
-    names = [c for c in reference.columns if c != "time"][:limit]
-    fig, axes = plt.subplots(len(names), 1, figsize=(8, 2.2 * len(names)), sharex=True, squeeze=False)
-    for ax, name in zip(axes[:, 0], names):
-        ax.plot(reference["time"], reference[name], "k-", lw=2, alpha=0.4, label="reference")
-        if name in result:
-            ax.plot(result["time"], result[name], "r--", lw=1, label="this run")
-        ax.set_ylabel(name)
-        ax.grid(alpha=0.3)
-    axes[0, 0].set_title(f"{model}: this run vs reference")
-    axes[0, 0].legend(fontsize=8)
-    axes[-1, 0].set_xlabel("time (s)")
-    return save_figure(fig, path)
+    folder = case_folder(case.name, references)
+    signals_path = folder / SIGNALS_FILE
+    if signals_path.is_file():
+        signals = read_signals(case.name, references)
+    else:
+        names = list(case.default_signals) or [c for c in result.columns[1:]]
+        signals = [result.columns[0], *names]
+        with atomic_path(signals_path) as tmp:
+            tmp.write_text("\n".join(signals) + "\n")
+    missing = [s for s in signals if s not in result.columns]
+    if missing:
+        raise InputError(f"{case.name}: the run has no signal {', '.join(missing)} named in {signals_path}")
+    write_csv(result[signals], reference_path(case.name, references), float_format="%.12g")
+    return signals
 
 
-def run(models: list[str] | None = None, out: Path | str = "results/regress", references: Path | None = None,
-        mode: str = "me", update: bool = False, rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
-        fmu_dir: Path | str | None = None, backend: str = "auto") -> tuple[pd.DataFrame, bool]:
-    """Compare (or with ``update``, rewrite) the references; returns the table and whether all passed."""
-    from ..export import ensure_fmu
-    from ..library import default_library, example_models
+@dataclass
+class RegressReport:
+    comparisons: list[SignalComparison]
+    passed: bool
+    table: pd.DataFrame
+    html: Path | None
+
+
+def run(cases: list[str] | None = None, out: Path | str = "results/regress", references: Path | None = None,
+        mode: str = "me", update: bool = False, fmu_dir: Path | str | None = None, backend: str = "auto",
+        models: list[str] | None = None, against_backend: str | None = None,
+        progress: Callable[[str], None] | None = None) -> RegressReport:
+    """Compare the chosen cases with their references (or, with ``update``, rewrite them and
+    report what changed; or, with ``against_backend``, compare ``backend``'s results with that
+    backend's in the same tubes). Writes report.html, regress.csv and summary.json to ``out``."""
+    from ..export import resolve_backend
+    from ..library import resolve_fmu_dir
     from ..output import write_csv, write_json
+    from .regress_report import write_html
 
-    library = default_library()
-    references = Path(references) if references else library / "Examples"
-    models = models or example_models(library)
+    say = progress or (lambda message: print(message, file=sys.stderr, flush=True))
+    chosen = select_cases(cases, models)
+    references = Path(references) if references else reference_root()
     out = Path(out)
-    rows: list[Comparison] = []
-    for i, model in enumerate(models, 1):
-        print(f"[{i}/{len(models)}] {model}", file=sys.stderr, flush=True)
-        fmu = ensure_fmu(library, model, fmu_dir, backend=backend)
-        result = simulate_example(fmu, mode)
-        if update:
-            write_csv(result, reference_path(model, references), float_format="%.12g")
+    settings = Settings(fmu_dir, backend, mode)
+    comparisons: list[SignalComparison] = []
+    for i, case in enumerate(chosen, 1):
+        say(f"[{i}/{len(chosen)}] {case.name}")
+        result = case.simulate(settings)
+        if against_backend:
+            # a folder of its own: both backends name an FMU the same way
+            baseline = case.simulate(Settings(resolve_fmu_dir(fmu_dir) / against_backend, against_backend, mode))
+            if (case_folder(case.name, references) / SIGNALS_FILE).is_file():
+                signals = read_signals(case.name, references)
+            else:
+                signals = [baseline.columns[0], *(list(case.default_signals) or list(baseline.columns[1:]))]
+            comparisons += compare_case(case, result, baseline, signals)
             continue
-        reference = read_reference(reference_path(model, references))
-        found = compare(model, result, reference, rtol, atol)
-        rows += found
-        plot(model, result, reference, out / f"{model.split('.')[-1]}.png")
-    table = pd.DataFrame([r.__dict__ for r in rows],
-                         columns=["model", "variable", "max_abs_error", "scaled_error", "passed"])
+        old = None
+        if update and reference_path(case.name, references).is_file() and \
+                (case_folder(case.name, references) / SIGNALS_FILE).is_file():
+            old_signals = read_signals(case.name, references)
+            old = read_reference(reference_path(case.name, references), old_signals[0])
+        if update:
+            signals = write_reference(case, result, references)
+            if old is not None:  # what changed: the old reference against the new one
+                comparisons += compare_case(case, result, old, signals)
+            else:
+                say(f"  new reference {reference_path(case.name, references)}")
+            continue
+        signals = read_signals(case.name, references)
+        reference = read_reference(reference_path(case.name, references), signals[0])
+        comparisons += compare_case(case, result, reference, signals)
+    table = pd.DataFrame([c.row() for c in comparisons],
+                         columns=["case", "signal", "passed", "moved", "max_error", "max_deviation", "tube_atoly",
+                                  "tube_atolx", "tube_fraction", "note"])
     passed = bool(table["passed"].all()) if len(table) else True
-    if not update:
-        write_csv(table, out / "regress.csv")
-        write_json({"passed": passed, "rtol": rtol, "atol": atol, "mode": mode,
-                    "models": models, "failures": table[~table["passed"]].to_dict("records")},
-                   out / "summary.json")
-    return table, passed
+    used = resolve_backend(backend)
+    title = ("references updated: what changed" if update else
+             f"{used} against {against_backend}" if against_backend else f"{used} against the references")
+    html = write_html(comparisons, out, title, {"backend": used, "mode (examples)": mode,
+                                                "cases": ", ".join(c.name for c in chosen),
+                                                "references": str(references)})
+    write_csv(table, out / "regress.csv")
+    write_json({"passed": passed, "update": update, "backend": used, "against_backend": against_backend,
+                "mode": mode, "cases": [c.name for c in chosen],
+                "failures": table[~table["passed"]].to_dict("records")}, out / "summary.json")
+    return RegressReport(comparisons, passed, table, html)
 
 
 def _command(args: argparse.Namespace) -> int:
-    table, passed = run(args.model, args.out, Path(args.references) if args.references else None, args.mode,
-                        args.update, args.rtol, args.atol, args.fmus, args.backend)
+    report = run(args.case, args.out, Path(args.references) if args.references else None, args.mode,
+                 args.update, args.fmus, args.backend, args.model, args.against_backend)
+    table = report.table
+    moved = table[table["moved"]]
     if args.update:
-        print("references updated")
+        for row in moved.itertuples(index=False):
+            print(f"changed {row.case}.{row.signal}: max |new - old| {row.max_deviation:.3g} "
+                  f"({row.tube_fraction:.2g} of the tube){'' if row.passed else ', outside the old tube'}")
+        print(f"references updated ({len(moved)} of {len(table)} compared signals changed); report: {report.html}")
         return 0
-    worst = table.sort_values("scaled_error", ascending=False).groupby("model").head(1)
-    for row in worst.itertuples(index=False):
-        print(f"{row.model}: worst {row.variable} scaled error {row.scaled_error:.2e} "
-              f"({'ok' if row.passed else 'FAIL'})")
+    for row in moved.itertuples(index=False):
+        print(f"{'FAIL' if not row.passed else 'moved'} {row.case}.{row.signal}: max |result - reference| "
+              f"{row.max_deviation:.3g} ({row.tube_fraction:.2g} of the tube){' ' + row.note if row.note else ''}")
     failed = table[~table["passed"]]
     if len(failed):
-        print(f"FAIL: {len(failed)} outputs beyond rtol {args.rtol:g}: " +
-              ", ".join(f"{r.model.split('.')[-1]}.{r.variable}" for r in failed.itertuples(index=False)))
+        print(f"FAIL: {len(failed)} of {len(table)} signals left their tube: " +
+              ", ".join(f"{r.case}.{r.signal}" for r in failed.itertuples(index=False)) + f"; report: {report.html}")
         return 1
-    print(f"PASS: {len(table)} outputs of {table['model'].nunique()} models within rtol {args.rtol:g}")
+    print(f"PASS: {len(table)} signals of {table['case'].nunique()} cases within their tubes; report: {report.html}")
     return 0
 
 
 def add_command(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("regress", help="compare the examples with their stored reference results")
-    p.add_argument("--model", action="append", help="only this model (repeatable)")
-    p.add_argument("--out", default="results/regress")
-    p.add_argument("--references", help="folder of reference CSVs (default: next to the examples)")
-    p.add_argument("--mode", default="me", choices=["me", "cs"])
-    p.add_argument("--update", action="store_true", help="rewrite the reference results from this run")
-    p.add_argument("--rtol", type=float, default=DEFAULT_RTOL, help="allowed error relative to each output's magnitude")
-    p.add_argument("--atol", type=float, default=DEFAULT_ATOL, help="floor of that magnitude")
+    p = sub.add_parser("regress", help="compare the examples and studies with their reference results (funnel)")
+    p.add_argument("--case", action="append", help="only this case or pattern, e.g. Examples.* (repeatable)")
+    p.add_argument("--model", action="append", help="only this example model, full name (repeatable)")
+    p.add_argument("--out", default="results/regress", help="report folder (report.html, regress.csv)")
+    p.add_argument("--references", help="reference folder (default: Resources/Reference/CableRobots of the library)")
+    p.add_argument("--mode", default="me", choices=["me", "cs"], help="how the examples run (default me)")
+    p.add_argument("--update", action="store_true", help="rewrite the references from this run, show what changed")
+    p.add_argument("--against-backend", choices=["builtin", "openmodelica"],
+                   help="compare with this backend's results instead of the references (cross-backend)")
     p.add_argument("--fmus", help=FMUS_HELP)
-    p.add_argument("--backend", default="auto", choices=["auto", "builtin", "openmodelica"])
+    add_backend_argument(p)
     p.set_defaults(func=_command)

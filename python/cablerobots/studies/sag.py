@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError, SimulationError
-from ..library import FMUS_HELP
+from ..library import FMUS_HELP, add_backend_argument
 from ..tables import sag_table
 
 SAG_MODEL = "CableRobots.Examples.SagTest"
@@ -274,5 +274,5 @@ def add_command(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--fit", action="store_true", help="fit cRot and mSpec (global) to the experiment first")
     p.add_argument("--mode", default="cs", choices=["me", "cs"], help="FMI mode (default cs)")
     p.add_argument("--fmus", help=FMUS_HELP)
-    p.add_argument("--backend", default="auto", choices=["auto", "builtin", "openmodelica"])
+    add_backend_argument(p)
     p.set_defaults(func=_command)
