@@ -47,9 +47,10 @@ def test_example_matches_its_reference(example, tmp_path):
 def test_every_library_class_file_is_listed_in_its_package_order():
     """MSL layout: one class per file, package.mo and package.order in each folder."""
     root = default_library()
-    for folder in [root, *[p for p in root.rglob("*") if p.is_dir()]]:
+    # Resources/ (images of the documentation) is no package, as in the MSL
+    for folder in [root, *[p for p in root.rglob("*") if p.is_dir() and "Resources" not in p.relative_to(root).parts]]:
         order = (folder / "package.order").read_text().split()
         classes = sorted(p.stem for p in folder.glob("*.mo") if p.name != "package.mo")
-        classes += sorted(p.name for p in folder.iterdir() if p.is_dir())
+        classes += sorted(p.name for p in folder.iterdir() if p.is_dir() and p.name != "Resources")
         assert sorted(order) == sorted(classes), folder
         assert (folder / "package.mo").is_file()

@@ -1,25 +1,29 @@
 within CableRobots;
 package Types "Physical quantities with units (the library needs no other library)"
-  type Length = Real(final quantity = "Length", final unit = "m");
-  type Position = Real(final quantity = "Length", final unit = "m");
-  type Velocity = Real(final quantity = "Velocity", final unit = "m/s");
-  type Acceleration = Real(final quantity = "Acceleration", final unit = "m/s2");
-  type Force = Real(final quantity = "Force", final unit = "N");
-  type Torque = Real(final quantity = "Torque", final unit = "N.m");
-  type Mass = Real(final quantity = "Mass", final unit = "kg", min = 0);
-  type Inertia = Real(final quantity = "MomentOfInertia", final unit = "kg.m2");
-  type Angle = Real(final quantity = "Angle", final unit = "rad");
-  type AngleDeg = Real(final quantity = "Angle", final unit = "deg");
-  type AngularVelocity = Real(final quantity = "AngularVelocity", final unit = "rad/s");
-  type Time = Real(final quantity = "Time", final unit = "s");
-  type Area = Real(final quantity = "Area", final unit = "m2");
-  type Density = Real(final quantity = "Density", final unit = "kg/m3", min = 0);
-  type LinearDensity = Real(final quantity = "LinearDensity", final unit = "kg/m", min = 0);
-  type ModulusOfElasticity = Real(final quantity = "Stress", final unit = "Pa");
-  type TranslationalSpringConstant = Real(final quantity = "TranslationalSpringConstant", final unit = "N/m");
-  type TranslationalDampingConstant = Real(final quantity = "TranslationalDampingConstant", final unit = "N.s/m");
-  type RotationalSpringConstant = Real(final quantity = "RotationalSpringConstant", final unit = "N.m/rad");
-  type RotationalDampingConstant = Real(final quantity = "RotationalDampingConstant", final unit = "N.m.s/rad");
+  type Length = Real(final quantity = "Length", final unit = "m") "Length";
+  type Position = Real(final quantity = "Length", final unit = "m") "Position (coordinate)";
+  type Velocity = Real(final quantity = "Velocity", final unit = "m/s") "Velocity";
+  type Acceleration = Real(final quantity = "Acceleration", final unit = "m/s2") "Acceleration";
+  type Force = Real(final quantity = "Force", final unit = "N") "Force";
+  type Torque = Real(final quantity = "Torque", final unit = "N.m") "Torque (moment of a force)";
+  type Mass = Real(final quantity = "Mass", final unit = "kg", min = 0) "Mass";
+  type Inertia = Real(final quantity = "MomentOfInertia", final unit = "kg.m2") "Moment of inertia";
+  type Angle = Real(final quantity = "Angle", final unit = "rad") "Angle in radians";
+  type AngleDeg = Real(final quantity = "Angle", final unit = "deg") "Angle in degrees";
+  type AngularVelocity = Real(final quantity = "AngularVelocity", final unit = "rad/s") "Angular velocity";
+  type Time = Real(final quantity = "Time", final unit = "s") "Time";
+  type Area = Real(final quantity = "Area", final unit = "m2") "Area";
+  type Density = Real(final quantity = "Density", final unit = "kg/m3", min = 0) "Density";
+  type LinearDensity = Real(final quantity = "LinearDensity", final unit = "kg/m", min = 0) "Mass per unit length";
+  type ModulusOfElasticity = Real(final quantity = "Stress", final unit = "Pa") "Young's modulus (stress)";
+  type TranslationalSpringConstant = Real(final quantity = "TranslationalSpringConstant", final unit = "N/m") "Translational spring constant";
+  type TranslationalDampingConstant = Real(final quantity = "TranslationalDampingConstant", final unit = "N.s/m") "Translational damping constant";
+  type RotationalSpringConstant = Real(final quantity = "RotationalSpringConstant", final unit = "N.m/rad") "Rotational spring constant";
+  type RotationalDampingConstant = Real(final quantity = "RotationalDampingConstant", final unit = "N.m.s/rad") "Rotational damping constant";
   type AxialStiffness = Real(final quantity = "Force", final unit = "N") "E*A, stiffness times length";
-  annotation(Documentation(info = "<html><p>SI types used throughout the library.</p></html>"));
+  annotation(Documentation(info = "<html><p>SI types used throughout the library.</p></html>"),
+    Icon(graphics = {
+      Rectangle(extent = {{-100, -100}, {100, 100}}, lineColor = {200, 200, 200}, fillColor = {248, 248, 248}, fillPattern = FillPattern.HorizontalCylinder, radius = 25),
+      Rectangle(extent = {{-100, -100}, {100, 100}}, lineColor = {128, 128, 128}, radius = 25),
+      Text(extent = {{-90, 40}, {90, -40}}, textString = "m, N, kg", textColor = {64, 64, 64})}));
 end Types;

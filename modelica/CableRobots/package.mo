@@ -15,5 +15,26 @@ element), <a href=\"modelica://CableRobots.Cables.IntermediateCable\">Intermedia
 dialog of the paper's Figure 4). Mechanics are point masses in 3D: a
 <a href=\"modelica://CableRobots.Interfaces.Frame\">Frame</a> carries a position and a force;
 velocities travel in causal connectors beside it.</p>
-</html>"));
+</html>"),
+    Icon(graphics = {
+      Rectangle(extent = {{-100, -100}, {100, 100}}, lineColor = {200, 200, 200}, fillColor = {248, 248, 248}, fillPattern = FillPattern.HorizontalCylinder, radius = 25),
+      Rectangle(extent = {{-100, -100}, {100, 100}}, lineColor = {128, 128, 128}, radius = 25),
+      Rectangle(extent = {{-73.6, -56.0}, {73.6, 56.0}}, lineColor = {128, 128, 128}, pattern = LinePattern.Dash),
+      Line(points = {{-68, -44}, {-24, -24}}, color = {64, 64, 64}),
+      Line(points = {{-56, -49.6}, {-16, -24}}, color = {64, 64, 64}),
+      Line(points = {{-68, 49.6}, {-24, 8}}, color = {64, 64, 64}),
+      Line(points = {{-56, 44}, {-16, 8}}, color = {64, 64, 64}),
+      Line(points = {{68, -44}, {24, -24}}, color = {64, 64, 64}),
+      Line(points = {{56, -49.6}, {16, -24}}, color = {64, 64, 64}),
+      Line(points = {{68, 49.6}, {24, 8}}, color = {64, 64, 64}),
+      Line(points = {{56, 44}, {16, 8}}, color = {64, 64, 64}),
+      Rectangle(extent = {{-24.0, 8.0}, {24.0, -24.0}}, lineColor = {0, 0, 0}, fillColor = {192, 192, 192}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{-73.6, -38.4}, {-62.4, -49.6}}, lineColor = {0, 0, 0}, fillColor = {215, 215, 215}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{-61.6, -44.0}, {-50.4, -55.2}}, lineColor = {0, 0, 0}, fillColor = {215, 215, 215}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{-73.6, 55.2}, {-62.4, 44.0}}, lineColor = {0, 0, 0}, fillColor = {215, 215, 215}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{-61.6, 49.6}, {-50.4, 38.4}}, lineColor = {0, 0, 0}, fillColor = {215, 215, 215}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{62.4, -38.4}, {73.6, -49.6}}, lineColor = {0, 0, 0}, fillColor = {215, 215, 215}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{50.4, -44.0}, {61.6, -55.2}}, lineColor = {0, 0, 0}, fillColor = {215, 215, 215}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{62.4, 55.2}, {73.6, 44.0}}, lineColor = {0, 0, 0}, fillColor = {215, 215, 215}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{50.4, 49.6}, {61.6, 38.4}}, lineColor = {0, 0, 0}, fillColor = {215, 215, 215}, fillPattern = FillPattern.Solid)}));
 end CableRobots;

@@ -59,9 +59,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true", help="rebuild even when up to date")
     p.set_defaults(func=cmd_fmus)
 
-    from . import studies
+    from . import diagrams, studies
 
     studies.add_commands(sub)
+    diagrams.add_command(sub)
     return parser
 
 

@@ -22,16 +22,16 @@ model ExtensibleCable "Step 3: extensible cable with variable length, mass and s
   parameter Types.TranslationalDampingConstant dDrag = 0 "Linear drag on every mass (e.g. air)" annotation(Dialog(group = "Model options"));
   parameter Types.Acceleration g[3] = {0, 0, -9.81} "Gravity (world frame)" annotation(Dialog(group = "Model options"));
   final parameter Types.Area A = 3.141592653589793*diam^2/4 "Cross-section area";
-  CableRobots.Interfaces.Frame frame_a "Pulley end";
-  CableRobots.Interfaces.Frame frame_b "Platform end";
-  CableRobots.Interfaces.VelocityInput va "Velocity of frame_a";
-  CableRobots.Interfaces.VelocityInput vb "Velocity of frame_b";
-  CableRobots.Interfaces.RealInput deltaCable(unit = "m") "Change of the cable length (from the winch)";
-  CableRobots.Interfaces.RealInput deltaCableRate(unit = "m/s") "Rate of deltaCable, the winch speed (0 for a constant length)";
-  CableRobots.Interfaces.RealOutput l(unit = "m") "Cable length l0 + deltaCable";
-  CableRobots.Interfaces.RealOutput k(unit = "N/m") "Total cable stiffness E*A/l, eq. (7)";
-  CableRobots.Interfaces.RealOutput m(unit = "kg") "Cable mass, eq. (9) or (11)";
-  CableRobots.Interfaces.RealOutput T(unit = "N") "Tension at the platform end";
+  CableRobots.Interfaces.Frame frame_a "Pulley end" annotation(Placement(transformation(origin = {-200, 0}, extent = {{-10, -10}, {10, 10}}), iconTransformation(origin = {-100, 0}, extent = {{-10, -10}, {10, 10}})));
+  CableRobots.Interfaces.Frame frame_b "Platform end" annotation(Placement(transformation(origin = {200, 0}, extent = {{-10, -10}, {10, 10}}), iconTransformation(origin = {100, 0}, extent = {{-10, -10}, {10, 10}})));
+  CableRobots.Interfaces.VelocityInput va "Velocity of frame_a" annotation(Placement(transformation(origin = {-200, -50}, extent = {{-10, -10}, {10, 10}}), iconTransformation(origin = {-100, -40}, extent = {{-10, -10}, {10, 10}})));
+  CableRobots.Interfaces.VelocityInput vb "Velocity of frame_b" annotation(Placement(transformation(origin = {120, -120}, extent = {{-10, -10}, {10, 10}}, rotation = 90), iconTransformation(origin = {60, -100}, extent = {{-10, -10}, {10, 10}}, rotation = 90)));
+  CableRobots.Interfaces.RealInput deltaCable(unit = "m") "Change of the cable length (from the winch)" annotation(Placement(transformation(origin = {-60, 120}, extent = {{-10, -10}, {10, 10}}, rotation = 270), iconTransformation(origin = {-40, 100}, extent = {{-10, -10}, {10, 10}}, rotation = 270)));
+  CableRobots.Interfaces.RealInput deltaCableRate(unit = "m/s") "Rate of deltaCable, the winch speed (0 for a constant length)" annotation(Placement(transformation(origin = {-20, 120}, extent = {{-10, -10}, {10, 10}}, rotation = 270), iconTransformation(origin = {0, 100}, extent = {{-10, -10}, {10, 10}}, rotation = 270)));
+  CableRobots.Interfaces.RealOutput l(unit = "m") "Cable length l0 + deltaCable" annotation(Placement(transformation(origin = {200, 90}, extent = {{-10, -10}, {10, 10}}), iconTransformation(origin = {100, 80}, extent = {{-10, -10}, {10, 10}})));
+  CableRobots.Interfaces.RealOutput k(unit = "N/m") "Total cable stiffness E*A/l, eq. (7)" annotation(Placement(transformation(origin = {200, 65}, extent = {{-10, -10}, {10, 10}}), iconTransformation(origin = {100, 55}, extent = {{-10, -10}, {10, 10}})));
+  CableRobots.Interfaces.RealOutput m(unit = "kg") "Cable mass, eq. (9) or (11)" annotation(Placement(transformation(origin = {200, 40}, extent = {{-10, -10}, {10, 10}}), iconTransformation(origin = {100, 30}, extent = {{-10, -10}, {10, 10}})));
+  CableRobots.Interfaces.RealOutput T(unit = "N") "Tension at the platform end" annotation(Placement(transformation(origin = {200, -50}, extent = {{-10, -10}, {10, 10}}), iconTransformation(origin = {100, -40}, extent = {{-10, -10}, {10, 10}})));
   Types.TranslationalSpringConstant kElm "Stiffness of each of the nElm+1 springs, eq. (8)";
   Types.Mass mElm "Mass of each element, eq. (10)";
   Types.TranslationalDampingConstant dElm "Axial damping of each spring";
@@ -46,7 +46,7 @@ model ExtensibleCable "Step 3: extensible cable with variable length, mass and s
     tensionDependentDamping = variableDamping,
     T_ref = T_ref,
     g = g,
-    dDrag = dDrag) "The chain";
+    dDrag = dDrag) "The chain" annotation(Placement(transformation(origin = {0, 0}, extent = {{-50, -50}, {50, 50}})));
 equation
   assert(nElm >= 1, "ExtensibleCable: nElm must be at least 1");
   assert(l0 > 0, "ExtensibleCable: the cable length l0 must be positive");
@@ -67,12 +67,39 @@ equation
   cable.cstiff = kElm;
   cable.dAxial = dElm;
   T = cable.T;
-  connect(frame_a, cable.frame_a);
-  connect(frame_b, cable.frame_b);
-  connect(va, cable.va);
-  connect(vb, cable.vb);
-  annotation(Icon(graphics = {Line(points = {{-100, 0}, {100, 0}}, thickness = 1.5),
-    Text(extent = {{-100, 60}, {100, 20}}, textString = "%name")}),
+  connect(frame_a, cable.frame_a) annotation(Line(points = {{-200, 0}, {-50, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(frame_b, cable.frame_b) annotation(Line(points = {{200, 0}, {50, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(va, cable.va) annotation(Line(points = {{-200, -50}, {-80, -50}, {-80, -20}, {-50, -20}}, color = {0, 127, 0}));
+  connect(vb, cable.vb) annotation(Line(points = {{120, -120}, {120, -80}, {30, -80}, {30, -50}}, color = {0, 127, 0}));
+  annotation(
+    Diagram(coordinateSystem(extent = {{-200, -120}, {200, 120}}), graphics = {
+      Rectangle(extent = {{-190, 108}, {170, 56}}, lineColor = {0, 0, 127}, fillColor = {245, 245, 255}, fillPattern = FillPattern.Solid, radius = 4),
+      Text(extent = {{-185, 107}, {0, 101}}, textString = "equations (the paper's eqs. 7-11):", textColor = {0, 0, 127}, horizontalAlignment = TextAlignment.Left),
+      Text(extent = {{-180, 100}, {100, 94}}, textString = "l = l0 + deltaCable", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Left),
+      Text(extent = {{-180, 94}, {100, 88}}, textString = "k = E*A/l", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Left),
+      Text(extent = {{95, 94}, {165, 88}}, textString = "(7)", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Right),
+      Text(extent = {{-180, 88}, {100, 82}}, textString = "kElm = k/(nElm+1)  [stiffnessRule = 2: (nElm+1)*k]", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Left),
+      Text(extent = {{95, 88}, {165, 82}}, textString = "(8)", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Right),
+      Text(extent = {{-180, 82}, {100, 76}}, textString = "m = rho*A*l  or  mSpec*l", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Left),
+      Text(extent = {{95, 82}, {165, 76}}, textString = "(9), (11)", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Right),
+      Text(extent = {{-180, 76}, {100, 70}}, textString = "mElm = m/nElm", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Left),
+      Text(extent = {{95, 76}, {165, 70}}, textString = "(10)", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Right),
+      Text(extent = {{-180, 70}, {100, 64}}, textString = "cable.mElm = mElm, cable.cstiff = kElm, cable.dAxial = dElm", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Left),
+      Text(extent = {{-180, 64}, {100, 58}}, textString = "cable.deltaCable = deltaCable; T = cable.T", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Left),
+      Text(extent = {{-195, -104}, {195, -114}}, textString = "parameter dialog (the paper's Figure 4): General nElm, l0; Physical properties mSpec, diam, E, rho, dAxial, cRot, dRot; Coordinates rB_0, bB, pP", textColor = {64, 64, 64})}),Icon(graphics = {
+      Line(points = {{-100, 0}, {-66.7, -16.7}}, color = {64, 64, 64}, thickness = 0.5),
+      Line(points = {{-66.7, -16.7}, {-33.3, -26.7}}, color = {64, 64, 64}, thickness = 0.5),
+      Line(points = {{-33.3, -26.7}, {0, -30}}, color = {64, 64, 64}, thickness = 0.5),
+      Line(points = {{0, -30}, {33.3, -26.7}}, color = {64, 64, 64}, thickness = 0.5),
+      Line(points = {{33.3, -26.7}, {66.7, -16.7}}, color = {64, 64, 64}, thickness = 0.5),
+      Line(points = {{66.7, -16.7}, {100, 0}}, color = {64, 64, 64}, thickness = 0.5),
+      Ellipse(extent = {{-75.7, -7.699999999999999}, {-57.7, -25.7}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Ellipse(extent = {{-42.3, -17.7}, {-24.299999999999997, -35.7}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Ellipse(extent = {{-9.0, -21.0}, {9.0, -39.0}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Ellipse(extent = {{24.299999999999997, -17.7}, {42.3, -35.7}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Ellipse(extent = {{57.7, -7.699999999999999}, {75.7, -25.7}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Text(extent = {{-100, 60}, {100, 40}}, textString = "nElm=%nElm", textColor = {0, 0, 0}),
+      Text(extent = {{-150, -112}, {150, -142}}, textString = "%name", textColor = {0, 0, 255})}),
     Documentation(info = "<html>
 <p>Step 3 of the paper: the cable with the parameter dialog of its Figure 4 (groups General, Physical
 properties, Coordinates). The winch acts through <code>deltaCable</code> = &Delta;l and its rate

@@ -12,16 +12,16 @@ model IntermediateCable "Step 2: a chain of nElm elementary cables plus the extr
   parameter Types.Force T_ref = 10 "Tension scale of the tension-dependent damping";
   parameter Types.Acceleration g[3] = {0, 0, -9.81} "Gravity (world frame)";
   parameter Types.TranslationalDampingConstant dDrag = 0 "Linear drag on every mass";
-  CableRobots.Interfaces.Frame frame_a "Cable start (e.g. the pulley)";
-  CableRobots.Interfaces.Frame frame_b "Cable end (e.g. the platform)";
-  CableRobots.Interfaces.VelocityInput va "Velocity of frame_a";
-  CableRobots.Interfaces.VelocityInput vb "Velocity of frame_b";
-  CableRobots.Interfaces.RealInput deltaCable(unit = "m") "Change of the whole cable's unstretched length";
-  CableRobots.Interfaces.RealInput deltaCableRate(unit = "m/s") "Rate of deltaCable (the winch speed)";
-  CableRobots.Interfaces.RealInput mElm(unit = "kg") "Mass of each element";
-  CableRobots.Interfaces.RealInput cstiff(unit = "N/m") "Stiffness of each of the nElm+1 springs";
-  CableRobots.Interfaces.RealInput dAxial(unit = "N.s/m") "Axial damping of each spring";
-  CableRobots.Interfaces.RealOutput T(unit = "N") "Tension at frame_b (of the extra spring)";
+  CableRobots.Interfaces.Frame frame_a "Cable start (e.g. the pulley)" annotation(Placement(transformation(origin = {-200, 0}, extent = {{-10, -10}, {10, 10}}), iconTransformation(origin = {-100, 0}, extent = {{-10, -10}, {10, 10}})));
+  CableRobots.Interfaces.Frame frame_b "Cable end (e.g. the platform)" annotation(Placement(transformation(origin = {200, 0}, extent = {{-10, -10}, {10, 10}}), iconTransformation(origin = {100, 0}, extent = {{-10, -10}, {10, 10}})));
+  CableRobots.Interfaces.VelocityInput va "Velocity of frame_a" annotation(Placement(transformation(origin = {-200, -50}, extent = {{-10, -10}, {10, 10}}), iconTransformation(origin = {-100, -40}, extent = {{-10, -10}, {10, 10}})));
+  CableRobots.Interfaces.VelocityInput vb "Velocity of frame_b" annotation(Placement(transformation(origin = {140, -120}, extent = {{-10, -10}, {10, 10}}, rotation = 90), iconTransformation(origin = {60, -100}, extent = {{-10, -10}, {10, 10}}, rotation = 90)));
+  CableRobots.Interfaces.RealInput deltaCable(unit = "m") "Change of the whole cable's unstretched length" annotation(Placement(transformation(origin = {-150, 120}, extent = {{-10, -10}, {10, 10}}, rotation = 270), iconTransformation(origin = {-80, 100}, extent = {{-10, -10}, {10, 10}}, rotation = 270)));
+  CableRobots.Interfaces.RealInput deltaCableRate(unit = "m/s") "Rate of deltaCable (the winch speed)" annotation(Placement(transformation(origin = {-110, 120}, extent = {{-10, -10}, {10, 10}}, rotation = 270), iconTransformation(origin = {-40, 100}, extent = {{-10, -10}, {10, 10}}, rotation = 270)));
+  CableRobots.Interfaces.RealInput mElm(unit = "kg") "Mass of each element" annotation(Placement(transformation(origin = {-70, 120}, extent = {{-10, -10}, {10, 10}}, rotation = 270), iconTransformation(origin = {0, 100}, extent = {{-10, -10}, {10, 10}}, rotation = 270)));
+  CableRobots.Interfaces.RealInput cstiff(unit = "N/m") "Stiffness of each of the nElm+1 springs" annotation(Placement(transformation(origin = {-30, 120}, extent = {{-10, -10}, {10, 10}}, rotation = 270), iconTransformation(origin = {40, 100}, extent = {{-10, -10}, {10, 10}}, rotation = 270)));
+  CableRobots.Interfaces.RealInput dAxial(unit = "N.s/m") "Axial damping of each spring" annotation(Placement(transformation(origin = {10, 120}, extent = {{-10, -10}, {10, 10}}, rotation = 270), iconTransformation(origin = {80, 100}, extent = {{-10, -10}, {10, 10}}, rotation = 270)));
+  CableRobots.Interfaces.RealOutput T(unit = "N") "Tension at frame_b (of the extra spring)" annotation(Placement(transformation(origin = {200, -80}, extent = {{-10, -10}, {10, 10}}), iconTransformation(origin = {100, -40}, extent = {{-10, -10}, {10, 10}})));
   ElementaryCable elm[nElm](
     each lElm0 = lRest0,
     cRot = {if i == 1 and not clampA then 0 else cRot for i in 1:nElm},
@@ -30,10 +30,10 @@ model IntermediateCable "Step 2: a chain of nElm elementary cables plus the extr
     each tensionDependentDamping = tensionDependentDamping,
     each T_ref = T_ref,
     each g = g,
-    each dDrag = dDrag) "The chain of elements";
+    each dDrag = dDrag) "The chain of elements" annotation(Placement(transformation(origin = {-40, 0}, extent = {{-50, -50}, {50, 50}})));
   CableRobots.Components.AxialSpringDamper springDamperParallel(
-    tensionDependentDamping = tensionDependentDamping, T_ref = T_ref) "The extra spring-damper to frame_b (the '+1' of eq. 8)";
-  CableRobots.Components.ClampReference clamp(direction = rB0 - rA0, lever = lRest0) "Reference direction of the first bending spring";
+    tensionDependentDamping = tensionDependentDamping, T_ref = T_ref) "The extra spring-damper to frame_b (the '+1' of eq. 8)" annotation(Placement(transformation(origin = {110, 0}, extent = {{-30, -30}, {30, 30}})));
+  CableRobots.Components.ClampReference clamp(direction = rB0 - rA0, lever = lRest0) "Reference direction of the first bending spring" annotation(Placement(transformation(origin = {-150, 60}, extent = {{-20, -20}, {20, 20}})));
 equation
   for i in 1:nElm loop
     elm[i].deltaL = deltaCable/(nElm + 1);
@@ -48,29 +48,39 @@ equation
   springDamperParallel.d = dAxial;
   T = springDamperParallel.T;
   // frame_a, and the clamp's virtual point behind it for the first bending spring
-  connect(frame_a, elm[1].frame_a);
-  connect(va, elm[1].va);
-  connect(frame_a, clamp.frame_a);
-  connect(va, clamp.va);
-  connect(clamp.frame_p, elm[1].frame_prev);
-  connect(clamp.vp, elm[1].vPrev);
+  connect(frame_a, elm[1].frame_a) annotation(Line(points = {{-200, 0}, {-90, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(va, elm[1].va) annotation(Line(points = {{-200, -50}, {-100, -50}, {-100, -20}, {-90, -20}}, color = {0, 127, 0}));
+  connect(frame_a, clamp.frame_a) annotation(Line(points = {{-200, 0}, {-185, 0}, {-185, 68}, {-170, 68}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(va, clamp.va) annotation(Line(points = {{-200, -50}, {-178, -50}, {-178, 52}, {-170, 52}}, color = {0, 127, 0}));
+  connect(clamp.frame_p, elm[1].frame_prev) annotation(Line(points = {{-130, 68}, {-110, 68}, {-110, 35}, {-90, 35}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(clamp.vp, elm[1].vPrev) annotation(Line(points = {{-130, 52}, {-118, 52}, {-118, 20}, {-90, 20}}, color = {0, 127, 0}));
   // the chain: element i starts at mass i-1; its bending spring also needs the point before,
   // which is where element i-1 starts
   for i in 2:nElm loop
-    connect(elm[i - 1].frame_b, elm[i].frame_a);
-    connect(elm[i - 1].vb, elm[i].va);
-    connect(elm[i - 1].frame_aOut, elm[i].frame_prev);
-    connect(elm[i - 1].vaOut, elm[i].vPrev);
+    connect(elm[i - 1].frame_b, elm[i].frame_a) annotation(Line(points = {{10, 0}, {26, 0}, {26, -70}, {-104, -70}, {-104, 0}, {-90, 0}}, color = {95, 95, 95}, thickness = 0.5, pattern = LinePattern.Dash));
+    connect(elm[i - 1].vb, elm[i].va) annotation(Line(points = {{10, -20}, {20, -20}, {20, -62}, {-96, -62}, {-96, -20}, {-90, -20}}, color = {0, 127, 0}, pattern = LinePattern.Dash));
+    connect(elm[i - 1].frame_aOut, elm[i].frame_prev) annotation(Line(points = {{10, 35}, {38, 35}, {38, -86}, {-132, -86}, {-132, 35}, {-90, 35}}, color = {95, 95, 95}, thickness = 0.5, pattern = LinePattern.Dash));
+    connect(elm[i - 1].vaOut, elm[i].vPrev) annotation(Line(points = {{10, 20}, {32, 20}, {32, -78}, {-124, -78}, {-124, 20}, {-90, 20}}, color = {0, 127, 0}, pattern = LinePattern.Dash));
   end for;
   // the extra spring from the last mass to frame_b (no bending spring: the platform end is a pin)
-  connect(elm[nElm].frame_b, springDamperParallel.frame_a);
-  connect(elm[nElm].vb, springDamperParallel.va);
-  connect(springDamperParallel.frame_b, frame_b);
-  connect(vb, springDamperParallel.vb);
-  annotation(Icon(graphics = {Line(points = {{-100, 0}, {100, 0}}, thickness = 1),
-    Ellipse(extent = {{-60, 10}, {-40, -10}}, fillPattern = FillPattern.Solid),
-    Ellipse(extent = {{-10, 10}, {10, -10}}, fillPattern = FillPattern.Solid),
-    Ellipse(extent = {{40, 10}, {60, -10}}, fillPattern = FillPattern.Solid)}),
+  connect(elm[nElm].frame_b, springDamperParallel.frame_a) annotation(Line(points = {{10, 0}, {80, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(elm[nElm].vb, springDamperParallel.va) annotation(Line(points = {{10, -20}, {60, -20}, {60, -18}, {80, -18}}, color = {0, 127, 0}));
+  connect(springDamperParallel.frame_b, frame_b) annotation(Line(points = {{140, 0}, {200, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(vb, springDamperParallel.vb) annotation(Line(points = {{140, -120}, {140, -60}, {128, -60}, {128, -30}}, color = {0, 127, 0}));
+  annotation(
+    Diagram(coordinateSystem(extent = {{-200, -120}, {200, 120}}), graphics = {
+      Text(extent = {{-140, -92}, {50, -100}}, textString = "dashed: for i in 2:nElm, elm[i-1] (right) to elm[i] (left)", textColor = {64, 64, 64}),
+      Text(extent = {{-195, -104}, {195, -112}}, textString = "for i in 1:nElm: elm[i].deltaL = deltaCable/(nElm+1), elm[i].mElm = mElm, elm[i].cElm = cstiff, elm[i].dElm = dAxial", textColor = {0, 0, 127}),
+      Text(extent = {{-195, -112}, {120, -120}}, textString = "springDamperParallel.lRest = lRest0 + deltaCable/(nElm+1), .c = cstiff, .d = dAxial; T = springDamperParallel.T", textColor = {0, 0, 127})}),Icon(graphics = {
+      Line(points = {{-100, 0}, {-50, 0}}, color = {64, 64, 64}, thickness = 0.5),
+      Line(points = {{-50, 0}, {0, 0}}, color = {64, 64, 64}, thickness = 0.5),
+      Line(points = {{0, 0}, {50, 0}}, color = {64, 64, 64}, thickness = 0.5),
+      Line(points = {{50, 0}, {100, 0}}, color = {64, 64, 64}, thickness = 0.5),
+      Ellipse(extent = {{-59.0, 9.0}, {-41.0, -9.0}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Ellipse(extent = {{-9.0, 9.0}, {9.0, -9.0}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Ellipse(extent = {{41.0, 9.0}, {59.0, -9.0}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Text(extent = {{-100, -30}, {100, -50}}, textString = "nElm=%nElm", textColor = {0, 0, 0}),
+      Text(extent = {{-150, -112}, {150, -142}}, textString = "%name", textColor = {0, 0, 255})}),
     Documentation(info = "<html>
 <p>Step 2 of the paper (its Figure 3): nElm <a href=\"modelica://CableRobots.Cables.ElementaryCable\">elementary
 cables</a> in a chain, followed by the extra spring-damper (the paper's three-dimensional springDamperParallel)

@@ -5,14 +5,14 @@ model AxialSpringDamper "Cable segment: a spring-damper along the line between t
   parameter Types.Force T_ref = 10 "Tension scale of the tension-dependent damping";
   parameter Types.Force fSmooth = 1e-3 "Force width of the smooth slack/taut transition";
   parameter Types.Length lEps = 1e-9 "Regularises the direction at zero length";
-  CableRobots.Interfaces.Frame frame_a "Start of the segment";
-  CableRobots.Interfaces.Frame frame_b "End of the segment";
-  CableRobots.Interfaces.VelocityInput va "Velocity of frame_a";
-  CableRobots.Interfaces.VelocityInput vb "Velocity of frame_b";
-  CableRobots.Interfaces.RealInput c(unit = "N/m") "Axial stiffness";
-  CableRobots.Interfaces.RealInput lRest(unit = "m") "Unstretched length";
-  CableRobots.Interfaces.RealInput d(unit = "N.s/m") "Axial damping constant";
-  CableRobots.Interfaces.RealInput lRestRate(unit = "m/s") "Rate of change of the unstretched length (the winch speed share)";
+  CableRobots.Interfaces.Frame frame_a "Start of the segment" annotation(Placement(transformation(origin = {-100, 0}, extent = {{-10, -10}, {10, 10}})));
+  CableRobots.Interfaces.Frame frame_b "End of the segment" annotation(Placement(transformation(origin = {100, 0}, extent = {{-10, -10}, {10, 10}})));
+  CableRobots.Interfaces.VelocityInput va "Velocity of frame_a" annotation(Placement(transformation(origin = {-100, -60}, extent = {{-10, -10}, {10, 10}})));
+  CableRobots.Interfaces.VelocityInput vb "Velocity of frame_b" annotation(Placement(transformation(origin = {60, -100}, extent = {{-10, -10}, {10, 10}}, rotation = 90)));
+  CableRobots.Interfaces.RealInput c(unit = "N/m") "Axial stiffness" annotation(Placement(transformation(origin = {-60, 100}, extent = {{-10, -10}, {10, 10}}, rotation = 270)));
+  CableRobots.Interfaces.RealInput lRest(unit = "m") "Unstretched length" annotation(Placement(transformation(origin = {-20, 100}, extent = {{-10, -10}, {10, 10}}, rotation = 270)));
+  CableRobots.Interfaces.RealInput d(unit = "N.s/m") "Axial damping constant" annotation(Placement(transformation(origin = {20, 100}, extent = {{-10, -10}, {10, 10}}, rotation = 270)));
+  CableRobots.Interfaces.RealInput lRestRate(unit = "m/s") "Rate of change of the unstretched length (the winch speed share)" annotation(Placement(transformation(origin = {60, 100}, extent = {{-10, -10}, {10, 10}}, rotation = 270)));
   Types.Length length "Distance between the points";
   Types.Length stretch "length - lRest (negative when slack)";
   Types.Velocity stretchRate "Rate of change of the stretch";
@@ -38,8 +38,18 @@ equation
   T = taut*0.5*(fTotal + sqrt(fTotal^2 + fSmooth^2));
   frame_a.f = -T*e;
   frame_b.f = T*e;
-  annotation(Icon(graphics = {Line(points = {{-100, 0}, {-60, 0}, {-50, 20}, {-30, -20}, {-10, 20},
-    {10, -20}, {30, 20}, {50, -20}, {60, 0}, {100, 0}})}),
+  annotation(Icon(graphics = {
+      Line(points = {{-100, 0}, {-70, 0}}, color = {0, 0, 0}),
+      Line(points = {{70, 0}, {100, 0}}, color = {0, 0, 0}),
+      Line(points = {{-70, 40}, {-70, -40}}, color = {0, 0, 0}),
+      Line(points = {{70, 40}, {70, -40}}, color = {0, 0, 0}),
+      Line(points = {{-70, 40}, {-45, 40}, {-35, 62}, {-15, 18}, {5, 62}, {25, 18}, {35, 40}, {70, 40}}, color = {0, 0, 0}),
+      Rectangle(extent = {{-30, -22}, {30, -58}}, lineColor = {0, 0, 0}, fillColor = {192, 192, 192}, fillPattern = FillPattern.Solid),
+      Line(points = {{-70, -40}, {-30, -40}}, color = {0, 0, 0}),
+      Line(points = {{10, -40}, {70, -40}}, color = {0, 0, 0}),
+      Line(points = {{10, -26}, {10, -54}}, color = {0, 0, 0}, thickness = 1),
+      Text(extent = {{-60, 15}, {60, -15}}, textString = "pull only", textColor = {128, 128, 128}),
+      Text(extent = {{-150, -112}, {150, -142}}, textString = "%name", textColor = {0, 0, 255})}),
     Documentation(info = "<html>
 <p>Tension T = max(0, c&middot;s + d&middot;ds/dt) with stretch s = |r<sub>b</sub>-r<sub>a</sub>| - l<sub>rest</sub>,
 pulling the two points together. The stretch rate is d|r<sub>b</sub>-r<sub>a</sub>|/dt minus the input

@@ -4,13 +4,16 @@ model Load "A point mass of constant mass (a load hanging on a cable)"
   parameter CableRobots.Types.Position r_start[3] = {0, 0, 0} "Initial position" annotation(Dialog(group = "Initialization"));
   parameter CableRobots.Types.Acceleration g[3] = {0, 0, -9.81} "Gravity (world frame)";
   parameter CableRobots.Types.TranslationalDampingConstant dDrag = 0 "Linear drag";
-  CableRobots.Interfaces.Frame frame "Where the load is";
-  CableRobots.Interfaces.VelocityOutput v "Velocity of the load";
-  PointMass body(r_start = r_start, g = g, dDrag = dDrag);
+  CableRobots.Interfaces.Frame frame "Where the load is" annotation(Placement(transformation(origin = {-100, 0}, extent = {{-10, -10}, {10, 10}})));
+  CableRobots.Interfaces.VelocityOutput v "Velocity of the load" annotation(Placement(transformation(origin = {0, -100}, extent = {{-10, -10}, {10, 10}}, rotation = 270)));
+  PointMass body(r_start = r_start, g = g, dDrag = dDrag) annotation(Placement(transformation(origin = {0, 20}, extent = {{-20, -20}, {20, 20}})));
 equation
   body.m = m;
-  connect(body.frame, frame);
-  connect(body.v, v);
-  annotation(Icon(graphics = {Rectangle(extent = {{-40, 40}, {40, -40}}, fillColor = {128, 128, 128},
-    fillPattern = FillPattern.Solid)}));
+  connect(body.frame, frame) annotation(Line(points = {{-20, 20}, {-60, 20}, {-60, 0}, {-100, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(body.v, v) annotation(Line(points = {{20, 20}, {40, 20}, {40, -60}, {0, -60}, {0, -100}}, color = {0, 127, 0}));
+  annotation(Icon(graphics = {
+      Line(points = {{-100, 0}, {-50, 0}, {-50, 50}, {0, 50}, {0, 40}}, color = {95, 95, 95}, thickness = 0.5),
+      Polygon(points = {{-60, -70}, {60, -70}, {40, 40}, {-40, 40}, {-60, -70}}, lineColor = {0, 0, 0}, fillColor = {128, 128, 128}, fillPattern = FillPattern.Solid),
+      Text(extent = {{-45, 0}, {45, -40}}, textString = "m=%m", textColor = {255, 255, 255}),
+      Text(extent = {{-150, 125}, {150, 85}}, textString = "%name", textColor = {0, 0, 255})}));
 end Load;

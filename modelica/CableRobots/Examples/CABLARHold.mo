@@ -3,12 +3,12 @@ model CABLARHold "CABLAR holding its start pose (Table 4, P1) under the static t
   import CableRobots.Types;
   parameter Types.Force T0[8] = {27.738, 28.515, 68.964, 68.935, 6.0, 6.0, 60.931, 61.241}
     "Static cable tensions at P1: a QP with a 6 N floor (cablerobots.tension.solve_tensions)";
-  CableRobots.Robots.CABLAR robot "The robot, starting at P1 in the pulley plane";
+  CableRobots.Robots.CABLAR robot "The robot, starting at P1 in the pulley plane" annotation(Placement(transformation(origin = {0, 10}, extent = {{-40, -40}, {40, 40}})));
   output Types.Position r[3] "Platform position";
   output Types.AngleDeg rpy[3] "Platform roll, pitch, yaw";
   output Types.Force T[8] "Cable tensions at the platform";
 protected
-  final parameter Real stretchFactor = if robot.stiffnessRule == 2 then 1 else (robot.nElm + 1)^2
+  final parameter Real stretchFactor(unit = "1") = if robot.stiffnessRule == 2 then 1 else (robot.nElm + 1)^2
     "How much softer than E*A/l the whole cable is";
 equation
   // Unstretched lengths that carry T0 over the start geometry: L = l*(1 + T*factor/(E*A)).
@@ -22,5 +22,11 @@ equation
 distribution T0 at the start pose (computed in Python by <code>cablerobots.tension</code> with a 6 N floor, the
 platform weight and no inertia). The cables start straight, so the platform only settles by the small sag of
 the cables and rings down. The trajectory of Table 4 is driven from Python (<code>cablerobots cablar</code>),
-which commands <code>Robots.CABLAR</code>'s inputs lCmd with feed-forward winch commands.</p></html>"));
+which commands <code>Robots.CABLAR</code>'s inputs lCmd with feed-forward winch commands.</p></html>"),
+    Icon(graphics = {
+      Ellipse(extent = {{-100, 100}, {100, -100}}, lineColor = {75, 138, 73}, fillColor = {255, 255, 255}, fillPattern = FillPattern.Solid),
+      Polygon(points = {{-36, 60}, {64, 0}, {-36, -60}, {-36, 60}}, lineColor = {0, 0, 255}, pattern = LinePattern.None, fillColor = {75, 138, 73}, fillPattern = FillPattern.Solid)}),
+    Diagram(graphics = {
+      Text(extent = {{-95, -50}, {95, -58}}, textString = "robot.lCmd = unstretched lengths that carry T0 at P1; robot.lCmdRate = 0", textColor = {0, 0, 127}, horizontalAlignment = TextAlignment.Left),
+      Text(extent = {{-95, -60}, {95, -68}}, textString = "r = robot.r, rpy = robot.rpy, T = robot.T", textColor = {0, 0, 127}, horizontalAlignment = TextAlignment.Left)}));
 end CABLARHold;

@@ -9,10 +9,10 @@ model PayOut "A winch pays out cable under a hanging load: length, mass and stif
   parameter Types.LinearDensity mSpec = 0.012 "Specific mass of the cable";
   input Types.Length deltaCable(start = 0) "Cable paid out by the winch";
   input Types.Velocity deltaCableRate(start = 0) "Winch speed: the rate of deltaCable";
-  CableRobots.Components.Fixed top(r = {0, 0, L}) "Pulley";
+  CableRobots.Components.Fixed top(r = {0, 0, L}) "Pulley" annotation(Placement(transformation(origin = {-120, 0}, extent = {{-20, -20}, {20, 20}})));
   CableRobots.Cables.ExtensibleCable cable(nElm = nElm, l0 = L, mSpec = mSpec, dAxial = dAxial,
-    bB = {0, 0, L}, rB_0 = {0, 0, 0}, pP = {0, 0, 0}, stiffnessRule = stiffnessRule) "The cable";
-  CableRobots.Components.Load load(m = mLoad, r_start = {0, 0, 0}) "The load";
+    bB = {0, 0, L}, rB_0 = {0, 0, 0}, pP = {0, 0, 0}, stiffnessRule = stiffnessRule) "The cable" annotation(Placement(transformation(origin = {0, 0}, extent = {{-40, -40}, {40, 40}})));
+  CableRobots.Components.Load load(m = mLoad, r_start = {0, 0, 0}) "The load" annotation(Placement(transformation(origin = {120, 0}, extent = {{-20, -20}, {20, 20}})));
   output Types.Length l "Cable length";
   output Types.TranslationalSpringConstant k "Cable stiffness E*A/l";
   output Types.Mass m "Cable mass";
@@ -26,12 +26,18 @@ equation
   m = cable.m;
   tension = cable.T;
   zLoad = load.frame.r[3];
-  connect(top.frame, cable.frame_a);
-  connect(top.v, cable.va);
-  connect(cable.frame_b, load.frame);
-  connect(load.v, cable.vb);
+  connect(top.frame, cable.frame_a) annotation(Line(points = {{-100, 0}, {-40, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(top.v, cable.va) annotation(Line(points = {{-100, -12}, {-70, -12}, {-70, -16}, {-40, -16}}, color = {0, 127, 0}));
+  connect(cable.frame_b, load.frame) annotation(Line(points = {{40, 0}, {100, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(load.v, cable.vb) annotation(Line(points = {{120, -20}, {120, -60}, {24, -60}, {24, -40}}, color = {0, 127, 0}));
   annotation(experiment(StopTime = 2, Tolerance = 1e-7, Interval = 0.001),
     Documentation(info = "<html><p>The winch input <code>deltaCable</code> lengthens the cable: every
 spring's rest length grows by deltaCable/(nElm+1), the stiffness follows eq. (7) and the mass eqs.
-(10)/(11), so k&middot;l = E&middot;A and m/l = mSpec stay constant (the paper's Figure 9).</p></html>"));
+(10)/(11), so k&middot;l = E&middot;A and m/l = mSpec stay constant (the paper's Figure 9).</p></html>"),
+    Icon(graphics = {
+      Ellipse(extent = {{-100, 100}, {100, -100}}, lineColor = {75, 138, 73}, fillColor = {255, 255, 255}, fillPattern = FillPattern.Solid),
+      Polygon(points = {{-36, 60}, {64, 0}, {-36, -60}, {-36, 60}}, lineColor = {0, 0, 255}, pattern = LinePattern.None, fillColor = {75, 138, 73}, fillPattern = FillPattern.Solid)}),
+    Diagram(coordinateSystem(extent = {{-150, -100}, {150, 100}}), graphics = {
+      Text(extent = {{-95, -70}, {95, -78}}, textString = "winch: cable.deltaCable = deltaCable, cable.deltaCableRate = deltaCableRate (inputs)", textColor = {0, 0, 127}, horizontalAlignment = TextAlignment.Left),
+      Text(extent = {{-95, -80}, {95, -88}}, textString = "outputs l, k, m, tension = cable.T, zLoad = load.frame.r[3]", textColor = {0, 0, 127}, horizontalAlignment = TextAlignment.Left)}));
 end PayOut;

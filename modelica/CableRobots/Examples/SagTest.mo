@@ -14,11 +14,11 @@ model SagTest "Static sag of a horizontal cable under a dead weight (the paper's
   parameter Types.TranslationalDampingConstant dDrag = 0.02 "Drag per mass; only speeds up settling, the static sag does not depend on it";
   final parameter Integer iLeft = div(nElm + 1, 2) "Mass at (or just before) mid-span";
   final parameter Integer iRight = nElm + 1 - iLeft "Mass at (or just after) mid-span";
-  CableRobots.Components.Fixed fixed(r = {0, 0, 0}) "The clamped end";
+  CableRobots.Components.Fixed fixed(r = {0, 0, 0}) "The clamped end" annotation(Placement(transformation(origin = {-120, 0}, extent = {{-20, -20}, {20, 20}})));
   CableRobots.Cables.ExtensibleCable cable(nElm = nElm, l0 = L, mSpec = mSpec, diam = diam, E = E,
     dAxial = dAxial, cRot = cRot, dRot = dRot, bB = {0, 0, 0}, rB_0 = {L, 0, 0}, pP = {0, 0, 0},
-    stiffnessRule = stiffnessRule, clampA = true, dDrag = dDrag) "The cable, straight at the start";
-  CableRobots.Components.HorizontalSlider slider(force = T, x_start = L) "The free end on a slider";
+    stiffnessRule = stiffnessRule, clampA = true, dDrag = dDrag) "The cable, straight at the start" annotation(Placement(transformation(origin = {0, 0}, extent = {{-40, -40}, {40, 40}})));
+  CableRobots.Components.HorizontalSlider slider(force = T, x_start = L) "The free end on a slider" annotation(Placement(transformation(origin = {120, 0}, extent = {{-20, -20}, {20, 20}})));
   output Types.Length sag "Vertical displacement of the mid-span mass below the chord";
   output Types.Force tension "Tension at the slider";
   output Types.Position xEnd "Position of the free end";
@@ -30,10 +30,10 @@ equation
     - (cable.cable.elm[iLeft].frame_b.r[3] + cable.cable.elm[iRight].frame_b.r[3])/2;
   tension = cable.T;
   xEnd = slider.x;
-  connect(fixed.frame, cable.frame_a);
-  connect(fixed.v, cable.va);
-  connect(cable.frame_b, slider.frame);
-  connect(slider.v, cable.vb);
+  connect(fixed.frame, cable.frame_a) annotation(Line(points = {{-100, 0}, {-40, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(fixed.v, cable.va) annotation(Line(points = {{-100, -12}, {-70, -12}, {-70, -16}, {-40, -16}}, color = {0, 127, 0}));
+  connect(cable.frame_b, slider.frame) annotation(Line(points = {{40, 0}, {100, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(slider.v, cable.vb) annotation(Line(points = {{120, -20}, {120, -60}, {24, -60}, {24, -40}}, color = {0, 127, 0}));
   annotation(experiment(StopTime = 10, Tolerance = 1e-7, Interval = 0.01),
     Documentation(info = "<html>
 <p>The paper's static validation: a horizontal cable, clamped at frame_a (its first bending spring acts
@@ -47,5 +47,11 @@ cRot = 1.465 &plusmn; 0.09 N&middot;m/rad, mSpec = 0.01347 &plusmn; 0.00016 kg/m
 depends on mSpec/T, so this is equivalently an effective tension of 5.35 N at mSpec = 0.012 kg/m).
 With them the sag misses the experiment by at most 0.081 mm (RMS 0.052 mm); the paper's own simulation
 misses by 0.118 mm (RMS 0.055 mm). The dialog value cRot = 100 N&middot;m/rad of the paper's Figure 4 makes
-the cable far too stiff in bending for this test.</p></html>"));
+the cable far too stiff in bending for this test.</p></html>"),
+    Icon(graphics = {
+      Ellipse(extent = {{-100, 100}, {100, -100}}, lineColor = {75, 138, 73}, fillColor = {255, 255, 255}, fillPattern = FillPattern.Solid),
+      Polygon(points = {{-36, 60}, {64, 0}, {-36, -60}, {-36, 60}}, lineColor = {0, 0, 255}, pattern = LinePattern.None, fillColor = {75, 138, 73}, fillPattern = FillPattern.Solid)}),
+    Diagram(coordinateSystem(extent = {{-150, -100}, {150, 100}}), graphics = {
+      Text(extent = {{-95, -70}, {95, -78}}, textString = "cable.deltaCable = 0 (constant length); clampA = true: the cable is clamped at the fixed end", textColor = {0, 0, 127}, horizontalAlignment = TextAlignment.Left),
+      Text(extent = {{-95, -80}, {95, -88}}, textString = "sag = mid-span mass below the chord; tension = cable.T; xEnd = slider.x", textColor = {0, 0, 127}, horizontalAlignment = TextAlignment.Left)}));
 end SagTest;

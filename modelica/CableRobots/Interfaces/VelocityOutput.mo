@@ -1,6 +1,10 @@
 within CableRobots.Interfaces;
 connector VelocityOutput "Velocity of a point, as an output"
   output CableRobots.Types.Velocity v[3] "Velocity in the world frame";
-  annotation(Icon(graphics = {Polygon(points = {{-100, 100}, {100, 0}, {-100, -100}, {-100, 100}},
-    lineColor = {0, 127, 0}, fillColor = {255, 255, 255}, fillPattern = FillPattern.Solid)}));
+  annotation(
+    Icon(graphics = {Polygon(points = {{-100, 100}, {100, 0}, {-100, -100}, {-100, 100}},
+      lineColor = {0, 127, 0}, fillColor = {255, 255, 255}, fillPattern = FillPattern.Solid)}),
+    Diagram(graphics = {Polygon(points = {{-50, 50}, {50, 0}, {-50, -50}, {-50, 50}},
+      lineColor = {0, 127, 0}, fillColor = {255, 255, 255}, fillPattern = FillPattern.Solid),
+      Text(extent = {{-200, 120}, {200, 60}}, textString = "%name", textColor = {0, 127, 0})}));
 end VelocityOutput;

@@ -9,8 +9,8 @@ model RigidPlatform "6-DOF rigid body with gravity and n attachment frames; atti
   parameter Types.Position r_start[3] = {0, 0, 0} "Initial position of the platform origin (its centre of mass)" annotation(Dialog(group = "Initialization"));
   parameter Types.AngleDeg rpy_start[3] = {0, 0, 0} "Initial roll, pitch, yaw: R = Rz(yaw)*Ry(pitch)*Rx(roll)" annotation(Dialog(group = "Initialization"));
   parameter Real kNorm(unit = "1/s") = 10 "Rate at which the quaternion norm is driven back to 1 (drift correction)";
-  CableRobots.Interfaces.Frame frame[n] "Attachment points";
-  CableRobots.Interfaces.VelocityOutput vP[n] "Velocities of the attachment points";
+  CableRobots.Interfaces.Frame frame[n] "Attachment points" annotation(Placement(transformation(origin = {-100, 0}, extent = {{-10, -10}, {10, 10}})));
+  CableRobots.Interfaces.VelocityOutput vP[n] "Velocities of the attachment points" annotation(Placement(transformation(origin = {-60, -100}, extent = {{-10, -10}, {10, 10}}, rotation = 270)));
   Types.Position r[3](start = r_start, each fixed = true) "Position of the origin (centre of mass)";
   Types.Velocity v[3](start = zeros(3), each fixed = true) "Velocity of the origin";
   Real q[4](start = {cos(hr)*cos(hp)*cos(hy) + sin(hr)*sin(hp)*sin(hy),
@@ -24,9 +24,9 @@ model RigidPlatform "6-DOF rigid body with gravity and n attachment frames; atti
   Types.Torque M[3] "Resultant cable moment about the origin (platform frame)";
   Types.AngleDeg rpy[3] "Roll, pitch, yaw (R = Rz(yaw)*Ry(pitch)*Rx(roll))";
 protected
-  final parameter Real hr = rpy_start[1]*3.141592653589793/360 "Half roll (rad)";
-  final parameter Real hp = rpy_start[2]*3.141592653589793/360 "Half pitch (rad)";
-  final parameter Real hy = rpy_start[3]*3.141592653589793/360 "Half yaw (rad)";
+  final parameter Real hr(unit = "rad") = rpy_start[1]*3.141592653589793/360 "Half roll (rad)";
+  final parameter Real hp(unit = "rad") = rpy_start[2]*3.141592653589793/360 "Half pitch (rad)";
+  final parameter Real hy(unit = "rad") = rpy_start[3]*3.141592653589793/360 "Half yaw (rad)";
   Real qn[4](each unit = "1") = q/sqrt(q*q) "Normalised quaternion";
 equation
   R = [1 - 2*(qn[3]^2 + qn[4]^2), 2*(qn[2]*qn[3] - qn[1]*qn[4]), 2*(qn[2]*qn[4] + qn[1]*qn[3]);
@@ -47,7 +47,17 @@ equation
                  q[1]*w[3] + q[2]*w[2] - q[3]*w[1]} + kNorm*(1 - q*q)*q;
   I*der(w) + cross(w, I*w) = M;
   rpy = {atan2(R[3, 2], R[3, 3]), atan2(-R[3, 1], sqrt(R[3, 2]^2 + R[3, 3]^2)), atan2(R[2, 1], R[1, 1])}*180/3.141592653589793;
-  annotation(Icon(graphics = {Rectangle(extent = {{-80, 40}, {80, -40}}, fillColor = {200, 200, 200}, fillPattern = FillPattern.Solid)}),
+  annotation(Icon(graphics = {
+      Line(points = {{-90, 0}, {-70, 40}}, color = {95, 95, 95}, thickness = 0.5),
+      Line(points = {{-90, 0}, {-70, -40}}, color = {95, 95, 95}, thickness = 0.5),
+      Rectangle(extent = {{-70, 50}, {80, -50}}, lineColor = {0, 0, 0}, fillColor = {192, 192, 192}, fillPattern = FillPattern.Solid, lineThickness = 0.5),
+      Ellipse(extent = {{-76, 46}, {-64, 34}}, lineColor = {0, 0, 0}, fillColor = {0, 0, 0}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{-76, -34}, {-64, -46}}, lineColor = {0, 0, 0}, fillColor = {0, 0, 0}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{64, 46}, {76, 34}}, lineColor = {0, 0, 0}, fillColor = {0, 0, 0}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{64, -34}, {76, -46}}, lineColor = {0, 0, 0}, fillColor = {0, 0, 0}, fillPattern = FillPattern.Solid),
+      Text(extent = {{-60, 40}, {70, 5}}, textString = "n=%n", textColor = {0, 0, 0}),
+      Text(extent = {{-60, -5}, {70, -40}}, textString = "m=%m", textColor = {0, 0, 0}),
+      Text(extent = {{-150, 100}, {150, 60}}, textString = "%name", textColor = {0, 0, 255})}),
     Documentation(info = "<html>
 <p>Newton-Euler equations of a rigid platform: m&middot;dv/dt = m&middot;g + &Sigma;f<sub>i</sub> in the world frame and
 I&middot;dw/dt + w&times;(I&middot;w) = &Sigma; pP<sub>i</sub>&times;(R<sup>T</sup>f<sub>i</sub>) in the platform frame, with the
