@@ -5,9 +5,12 @@ description on every class, a unit on every quantity, package.order complete."""
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from cablerobots.diagrams import checks
+from cablerobots.diagrams.figures import FIGURES
 from cablerobots.diagrams.reader import Library, load_library
 from cablerobots.library import default_library, package_order
 
@@ -51,7 +54,7 @@ def test_package_order_lists_every_class_of_its_package(library):
 def test_only_standard_annotations_are_used(library):
     """No vendor-specific annotations (__Dymola_*, __OpenModelica_*): the library looks the same everywhere."""
     for path in default_library().rglob("*.mo"):
-        assert "__" not in path.read_text().replace("__name", ""), path
+        assert not re.search(r"\b__\w+\s*\(", path.read_text()), path
 
 
 # -- the checks themselves can fail ---------------------------------------------------------
@@ -108,3 +111,13 @@ def test_connection_check_reports_missing_lines_and_missed_connectors(broken):
 def test_documentation_and_unit_checks_report_what_is_missing(broken):
     assert checks.documentation_problems(broken) == ["P.Top: no description string", "P.Top: no Icon graphics"]
     assert checks.unit_problems(broken) == ["P.Top.y: a Real without unit"]
+
+
+def test_pictures_the_documentation_shows_exist():
+    root = default_library()
+    shown = set()
+    for path in root.rglob("*.mo"):
+        shown |= set(re.findall(r"modelica://CableRobots/(Resources/[^\\\"]+)", path.read_text()))
+    assert {f"Resources/Images/{stem}.png" for stem in FIGURES} <= shown
+    for relative in shown:
+        assert (root / relative).is_file(), relative

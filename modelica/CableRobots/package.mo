@@ -15,6 +15,12 @@ element), <a href=\"modelica://CableRobots.Cables.IntermediateCable\">Intermedia
 dialog of the paper's Figure 4). Mechanics are point masses in 3D: a
 <a href=\"modelica://CableRobots.Interfaces.Frame\">Frame</a> carries a position and a force;
 velocities travel in causal connectors beside it.</p>
+<p>The diagrams of the three layers, as the paper's Figures 2, 3 and 4, and of CABLAR (drawn from the
+annotations by <code>cablerobots diagram --figures</code>):</p>
+<p>Figure 2, ElementaryCable:<br/><img src=\"modelica://CableRobots/Resources/Images/Figure2_ElementaryCable.png\" alt=\"ElementaryCable diagram\"/></p>
+<p>Figure 3, IntermediateCable:<br/><img src=\"modelica://CableRobots/Resources/Images/Figure3_IntermediateCable.png\" alt=\"IntermediateCable diagram\"/></p>
+<p>Figure 4, ExtensibleCable:<br/><img src=\"modelica://CableRobots/Resources/Images/Figure4_ExtensibleCable.png\" alt=\"ExtensibleCable diagram\"/></p>
+<p>CABLAR:<br/><img src=\"modelica://CableRobots/Resources/Images/CABLAR.png\" alt=\"CABLAR diagram\"/></p>
 </html>"),
     Icon(graphics = {
       Rectangle(extent = {{-100, -100}, {100, 100}}, lineColor = {200, 200, 200}, fillColor = {248, 248, 248}, fillPattern = FillPattern.HorizontalCylinder, radius = 25),

@@ -73,5 +73,6 @@ prismaticCable driven by moveCable;</li>
 body m, whose mass is an input.</li>
 </ul>
 <p>A rotation about the cable's own axis (the paper's revolute_x) has no meaning for point masses and
-is not modelled.</p></html>"));
+is not modelled.</p>
+<p><img src=\"modelica://CableRobots/Resources/Images/Figure2_ElementaryCable.png\" alt=\"Diagram of ElementaryCable (the paper's Figure 2)\"/></p></html>"));
 end ElementaryCable;

@@ -118,5 +118,6 @@ The default reproduces the paper. k&middot;l = E&middot;A and m/l stay constant 
 <p><code>variableDamping</code> (off by default) makes the axial damping rise with length, dAxial&middot;l/l0, and
 fall with tension, by T_ref/(T_ref + elastic force): the trend the paper's experiments report.</p>
 <p>The cable starts straight from bB (frame_a) to rB_0 + pP (frame_b; the platform starts unrotated).</p>
+<p><img src=\"modelica://CableRobots/Resources/Images/Figure4_ExtensibleCable.png\" alt=\"Diagram of ExtensibleCable with the equations of the paper's Figure 4 dialog\"/></p>
 </html>"));
 end ExtensibleCable;

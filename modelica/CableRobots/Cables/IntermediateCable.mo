@@ -92,5 +92,6 @@ length grows by deltaCable/(nElm+1).</p>
 delay is needed: at t = 0 they equal the paper's initial values.</p>
 <p>Bending: a spring-damper at every mass between its two segments, and at frame_a either against the
 world direction rB0 - rA0 (<code>clampA = true</code>, e.g. a clamped end) or none (a free pulley exit).
-The platform end frame_b is a pin.</p></html>"));
+The platform end frame_b is a pin.</p>
+<p><img src=\"modelica://CableRobots/Resources/Images/Figure3_IntermediateCable.png\" alt=\"Diagram of IntermediateCable (the paper's Figure 3)\"/></p></html>"));
 end IntermediateCable;

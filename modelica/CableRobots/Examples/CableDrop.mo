@@ -34,7 +34,13 @@ With <code>zDrop</code> &gt; 0 the load starts above the reach of the unstretche
 the load falls freely until the cable becomes taut.</p></html>"),
     Icon(graphics = {
       Ellipse(extent = {{-100, 100}, {100, -100}}, lineColor = {75, 138, 73}, fillColor = {255, 255, 255}, fillPattern = FillPattern.Solid),
-      Polygon(points = {{-36, 60}, {64, 0}, {-36, -60}, {-36, 60}}, lineColor = {0, 0, 255}, pattern = LinePattern.None, fillColor = {75, 138, 73}, fillPattern = FillPattern.Solid)}),
+      Rectangle(extent = {{-25, 80}, {25, 68}}, lineColor = {0, 0, 0}, fillColor = {255, 255, 255}, fillPattern = FillPattern.Backward),
+      Line(points = {{0, 68}, {0, -20}}, color = {64, 64, 64}, thickness = 0.5),
+      Ellipse(extent = {{-6, 52}, {6, 40}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Ellipse(extent = {{-6, 30}, {6, 18}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Ellipse(extent = {{-6, 8}, {6, -4}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Polygon(points = {{-18, -50}, {18, -50}, {12, -20}, {-12, -20}, {-18, -50}}, lineColor = {0, 0, 0}, fillColor = {128, 128, 128}, fillPattern = FillPattern.Solid),
+      Line(points = {{35, 10}, {35, -40}}, color = {0, 0, 255}, arrow = {Arrow.None, Arrow.Filled}, arrowSize = 8)}),
     Diagram(coordinateSystem(extent = {{-150, -100}, {150, 100}}), graphics = {
       Text(extent = {{-95, -70}, {95, -78}}, textString = "cable.deltaCable = 0 (constant length)", textColor = {0, 0, 127}, horizontalAlignment = TextAlignment.Left),
       Text(extent = {{-95, -80}, {95, -88}}, textString = "zLoad = load.frame.r[3]; tension = cable.T", textColor = {0, 0, 127}, horizontalAlignment = TextAlignment.Left)}));

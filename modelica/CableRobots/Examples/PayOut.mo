@@ -36,8 +36,21 @@ spring's rest length grows by deltaCable/(nElm+1), the stiffness follows eq. (7)
 (10)/(11), so k&middot;l = E&middot;A and m/l = mSpec stay constant (the paper's Figure 9).</p></html>"),
     Icon(graphics = {
       Ellipse(extent = {{-100, 100}, {100, -100}}, lineColor = {75, 138, 73}, fillColor = {255, 255, 255}, fillPattern = FillPattern.Solid),
-      Polygon(points = {{-36, 60}, {64, 0}, {-36, -60}, {-36, 60}}, lineColor = {0, 0, 255}, pattern = LinePattern.None, fillColor = {75, 138, 73}, fillPattern = FillPattern.Solid)}),
+      Ellipse(extent = {{-75, 75}, {-35, 35}}, lineColor = {0, 0, 0}, fillColor = {215, 215, 215}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{-60, 60}, {-50, 50}}, lineColor = {0, 0, 0}, fillColor = {0, 0, 0}, fillPattern = FillPattern.Solid),
+      Line(points = {{-35, 55}, {10, 55}, {10, -20}}, color = {64, 64, 64}, thickness = 0.5),
+      Ellipse(extent = {{4, 36}, {16, 24}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Ellipse(extent = {{4, 14}, {16, 2}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Polygon(points = {{-8, -50}, {28, -50}, {22, -20}, {-2, -20}, {-8, -50}}, lineColor = {0, 0, 0}, fillColor = {128, 128, 128}, fillPattern = FillPattern.Solid),
+      Line(points = {{-55, 80}, {-40, 85}, {-30, 75}}, color = {0, 0, 255}, arrow = {Arrow.None, Arrow.Filled}, arrowSize = 6, smooth = Smooth.Bezier),
+      Text(extent = {{25, 40}, {85, 10}}, textString = "l(t)", textColor = {0, 0, 255})}),
     Diagram(coordinateSystem(extent = {{-150, -100}, {150, 100}}), graphics = {
-      Text(extent = {{-95, -70}, {95, -78}}, textString = "winch: cable.deltaCable = deltaCable, cable.deltaCableRate = deltaCableRate (inputs)", textColor = {0, 0, 127}, horizontalAlignment = TextAlignment.Left),
-      Text(extent = {{-95, -80}, {95, -88}}, textString = "outputs l, k, m, tension = cable.T, zLoad = load.frame.r[3]", textColor = {0, 0, 127}, horizontalAlignment = TextAlignment.Left)}));
+      Ellipse(extent = {{-72, 87}, {-48, 63}}, lineColor = {0, 0, 0}, fillColor = {215, 215, 215}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{-63, 78}, {-57, 72}}, lineColor = {0, 0, 0}, fillColor = {0, 0, 0}, fillPattern = FillPattern.Solid),
+      Line(points = {{-60, 75}, {-40, 75}, {-16, 46}}, color = {0, 0, 127}, arrow = {Arrow.None, Arrow.Filled}, arrowSize = 6),
+      Line(points = {{-60, 75}, {-30, 65}, {0, 46}}, color = {0, 0, 127}, arrow = {Arrow.None, Arrow.Filled}, arrowSize = 6),
+      Text(extent = {{-35, 92}, {140, 82}}, textString = "winch (inputs deltaCable, deltaCableRate):", textColor = {0, 0, 127}, horizontalAlignment = TextAlignment.Left),
+      Text(extent = {{-25, 80}, {140, 72}}, textString = "cable.deltaCable = deltaCable", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Left),
+      Text(extent = {{-25, 70}, {140, 62}}, textString = "cable.deltaCableRate = deltaCableRate", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Left),
+      Text(extent = {{-95, -70}, {95, -78}}, textString = "outputs: l, k, m, tension = cable.T, zLoad = load.frame.r[3]", textColor = {0, 0, 127}, horizontalAlignment = TextAlignment.Left)}));
 end PayOut;

@@ -50,7 +50,17 @@ misses by 0.118 mm (RMS 0.055 mm). The dialog value cRot = 100 N&middot;m/rad of
 the cable far too stiff in bending for this test.</p></html>"),
     Icon(graphics = {
       Ellipse(extent = {{-100, 100}, {100, -100}}, lineColor = {75, 138, 73}, fillColor = {255, 255, 255}, fillPattern = FillPattern.Solid),
-      Polygon(points = {{-36, 60}, {64, 0}, {-36, -60}, {-36, 60}}, lineColor = {0, 0, 255}, pattern = LinePattern.None, fillColor = {75, 138, 73}, fillPattern = FillPattern.Solid)}),
+      Rectangle(extent = {{-75, 25}, {-62, -25}}, lineColor = {0, 0, 0}, fillColor = {255, 255, 255}, fillPattern = FillPattern.Backward),
+      Line(points = {{-62, 0}, {-36, -14}, {-12, -21}, {12, -21}, {36, -14}, {60, 0}}, color = {64, 64, 64}, thickness = 0.5),
+      Ellipse(extent = {{-42, -8}, {-30, -20}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Ellipse(extent = {{-18, -15}, {-6, -27}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Ellipse(extent = {{6, -15}, {18, -27}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Ellipse(extent = {{30, -8}, {42, -20}}, lineColor = {0, 0, 0}, fillColor = {95, 95, 95}, fillPattern = FillPattern.Sphere),
+      Rectangle(extent = {{55, 8}, {70, -8}}, lineColor = {0, 0, 0}, fillColor = {192, 192, 192}, fillPattern = FillPattern.Solid),
+      Line(points = {{50, -8}, {80, -8}}, color = {0, 0, 0}),
+      Line(points = {{62, 18}, {62, 30}}, color = {0, 0, 0}),
+      Line(points = {{-12, -21}, {-12, 0}}, color = {255, 0, 0}, arrow = {Arrow.Filled, Arrow.Filled}, arrowSize = 6),
+      Text(extent = {{-60, 50}, {60, 25}}, textString = "sag", textColor = {255, 0, 0})}),
     Diagram(coordinateSystem(extent = {{-150, -100}, {150, 100}}), graphics = {
       Text(extent = {{-95, -70}, {95, -78}}, textString = "cable.deltaCable = 0 (constant length); clampA = true: the cable is clamped at the fixed end", textColor = {0, 0, 127}, horizontalAlignment = TextAlignment.Left),
       Text(extent = {{-95, -80}, {95, -88}}, textString = "sag = mid-span mass below the chord; tension = cable.T; xEnd = slider.x", textColor = {0, 0, 127}, horizontalAlignment = TextAlignment.Left)}));

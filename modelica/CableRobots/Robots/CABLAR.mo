@@ -65,7 +65,8 @@ at the distances l0 from the pulleys to the attachment points of the initial pos
 cables would pull in +x and no positive tensions could balance the platform. The platform's nominal plane is therefore
 the pulley plane: its x is 0.4 + x<sub>Table 4</sub>. Table 4 repeats points (P2 = P5, P4 = P7). The paper gives no
 platform mass: 15 kg and a box inertia are assumed.</p>
-<p>nElm and stiffnessRule are chosen at export (e.g. <code>cablerobots cablar --nelm 5 --stiffness series</code>).</p></html>"),
+<p>nElm and stiffnessRule are chosen at export (e.g. <code>cablerobots cablar --nelm 5 --stiffness series</code>).</p>
+<p><img src=\"modelica://CableRobots/Resources/Images/CABLAR.png\" alt=\"Diagram of CABLAR: pulleys, cables, platform\"/></p></html>"),
     Icon(graphics = {
       Rectangle(extent = {{-92.0, -70.0}, {92.0, 70.0}}, lineColor = {128, 128, 128}, pattern = LinePattern.Dash),
       Line(points = {{-85, -55}, {-30, -30}}, color = {64, 64, 64}),

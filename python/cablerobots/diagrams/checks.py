@@ -7,16 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-from .graphics import (
-    Box,
-    _points,
-    component_box,
-    connector_box,
-    coordinate_extent,
-    layer,
-    placement_record,
-    transformation,
-)
+from .graphics import Box, _points, connector_box, coordinate_extent, layer, placement_box
 from .reader import Component, Library, ModelicaClass
 
 TOL = 1e-6
@@ -57,18 +48,6 @@ def _center(box: Box) -> tuple[float, float]:
     return (box[0] + box[2]) / 2, (box[1] + box[3]) / 2
 
 
-def _icon_box(library: Library, component: Component, target: ModelicaClass) -> Box | None:
-    record = placement_record(component, icon_layer=True)
-    if record is None:
-        return None
-    ext = coordinate_extent(library, target, "Icon")
-    t = transformation(record, ext)
-    (x1, y1), (x2, y2) = ext
-    corners = [t.apply(p) for p in ((x1, y1), (x2, y2), (x1, y2), (x2, y1))]
-    return min(p[0] for p in corners), min(p[1] for p in corners), max(p[0] for p in corners), \
-        max(p[1] for p in corners)
-
-
 def placement_problems(library: Library) -> list[str]:
     """Every drawn component placed; non-connectors inside the diagram, connectors centred on
     the border of the diagram and of the icon; inputs not on the right, outputs not on the left;
@@ -80,7 +59,7 @@ def placement_problems(library: Library) -> list[str]:
         boxes: list[tuple[str, Box]] = []
         for component, target in placed_components(library, cls):
             where = f"{cls.name}.{component.name}"
-            box = component_box(library, component, cls)
+            box = placement_box(library, component, cls)
             if box is None:
                 problems.append(f"{where}: no Placement")
                 continue
@@ -91,7 +70,7 @@ def placement_problems(library: Library) -> list[str]:
                 continue
             if not _on_border(*_center(box), diagram):
                 problems.append(f"{where}: connector not on the diagram border (centre {_center(box)})")
-            ibox = _icon_box(library, component, target)
+            ibox = placement_box(library, component, cls, icon_layer=True)
             if ibox is None or not _on_border(*_center(ibox), icon):
                 problems.append(f"{where}: connector not on the icon border")
                 continue

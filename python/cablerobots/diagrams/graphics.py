@@ -225,10 +225,7 @@ class Renderer:
             child = self.library.resolve_type(component, owner)
             if child is None:
                 continue
-            if self.library.is_connector(child) and self._has_graphics(child, "Diagram"):
-                which = "Diagram"
-            else:
-                which = "Icon"
+            which = shown_layer(self.library, child, icon_layer=False)
             child_context = _Context(component.name, child, component.modifiers)
             t = transformation(record, coordinate_extent(self.library, child, which))
             if which == "Diagram":
@@ -242,12 +239,6 @@ class Renderer:
         return drawing
 
     # internals
-    def _has_graphics(self, cls: ModelicaClass, which: str) -> bool:
-        lay = layer(cls, which)
-        if lay is not None and lay.get("graphics"):
-            return True
-        return any(self._has_graphics(b, which) for b in self.library.bases(cls))
-
     def _class_icon(self, cls: ModelicaClass, t: Affine, context: _Context, out: list, depth: int) -> None:
         if depth > 8:
             raise InputError(f"icons nested too deeply at {cls.name}")
@@ -404,38 +395,58 @@ def _bezier(pts: list[Point]) -> list[Point]:
     return out
 
 
+def has_graphics(library: Library, cls: ModelicaClass, which: str) -> bool:
+    """Whether the layer ``which`` of ``cls`` or of a base class draws anything."""
+    lay = layer(cls, which)
+    if lay is not None and lay.get("graphics"):
+        return True
+    return any(has_graphics(library, b, which) for b in library.bases(cls))
+
+
+def shown_layer(library: Library, cls: ModelicaClass, icon_layer: bool) -> str:
+    """The layer of ``cls`` that stands for an instance of it: its icon, except for a connector
+    in a diagram layer, which shows its own diagram layer where it has one (spec 18.6.4)."""
+    if not icon_layer and library.is_connector(cls) and has_graphics(library, cls, "Diagram"):
+        return "Diagram"
+    return "Icon"
+
+
+def _mapped_box(t: Affine, box: Box) -> Box:
+    corners = [t.apply(p) for p in ((box[0], box[1]), (box[2], box[3]), (box[0], box[3]), (box[2], box[1]))]
+    xs, ys = [p[0] for p in corners], [p[1] for p in corners]
+    return min(xs), min(ys), max(xs), max(ys)
+
+
+def placement_box(library: Library, component: Component, owner: ModelicaClass, icon_layer: bool = False) -> Box | None:
+    """The extent a component's placement covers in its owner's diagram (or icon) layer."""
+    record = placement_record(component, icon_layer)
+    cls = library.resolve_type(component, owner)
+    if record is None or cls is None:
+        return None
+    (x1, y1), (x2, y2) = ext = coordinate_extent(library, cls, shown_layer(library, cls, icon_layer))
+    return _mapped_box(transformation(record, ext), (x1, y1, x2, y2))
+
+
 def connector_box(library: Library, cls: ModelicaClass, reference: str) -> Box | None:
     """Where the connector ``reference`` (``a.b`` or ``b``, subscripts ignored) of a connect
     equation of ``cls`` sits in the diagram layer of ``cls``: its transformed extent."""
     parts = [re.sub(r"\[.*?\]", "", p) for p in _split_reference(reference)]
     components = {c.name: (c, owner) for c, owner in library.all_components(cls)}
-    if not parts or parts[0] not in components:
+    if len(parts) not in (1, 2) or parts[0] not in components:
         return None
     first, owner = components[parts[0]]
+    if len(parts) == 1:
+        return placement_box(library, first, owner)
     first_cls = library.resolve_type(first, owner)
     record = placement_record(first, icon_layer=False)
     if first_cls is None or record is None:
         return None
-    if len(parts) == 1:
-        which = "Diagram" if library.is_connector(first_cls) else "Icon"
-        t = transformation(record, coordinate_extent(library, first_cls, which))
-        ext = coordinate_extent(library, first_cls, which)
-    else:
-        inner = {c.name: (c, o) for c, o in library.all_components(first_cls)}
-        if parts[1] not in inner:
-            return None
-        conn, conn_owner = inner[parts[1]]
-        conn_cls = library.resolve_type(conn, conn_owner)
-        conn_record = placement_record(conn, icon_layer=True)
-        if conn_cls is None or conn_record is None:
-            return None
-        outer = transformation(record, coordinate_extent(library, first_cls, "Icon"))
-        ext = coordinate_extent(library, conn_cls, "Icon")
-        t = outer @ transformation(conn_record, ext)
-    (x1, y1), (x2, y2) = ext
-    corners = [t.apply(p) for p in ((x1, y1), (x2, y2), (x1, y2), (x2, y1))]
-    xs, ys = [p[0] for p in corners], [p[1] for p in corners]
-    return min(xs), min(ys), max(xs), max(ys)
+    inner = {c.name: (c, o) for c, o in library.all_components(first_cls)}
+    if parts[1] not in inner:
+        return None
+    box = placement_box(library, *inner[parts[1]], icon_layer=True)
+    outer = transformation(record, coordinate_extent(library, first_cls, "Icon"))
+    return _mapped_box(outer, box) if box is not None else None
 
 
 def _split_reference(reference: str) -> list[str]:
@@ -452,17 +463,3 @@ def _split_reference(reference: str) -> list[str]:
             current += ch
     parts.append(current)
     return parts
-
-
-def component_box(library: Library, component: Component, owner: ModelicaClass) -> Box | None:
-    """The extent of a component's placement in its owner's diagram layer."""
-    record = placement_record(component, icon_layer=False)
-    cls = library.resolve_type(component, owner)
-    if record is None or cls is None:
-        return None
-    which = "Diagram" if library.is_connector(cls) and layer(cls, "Diagram") else "Icon"
-    (x1, y1), (x2, y2) = ext = coordinate_extent(library, cls, which)
-    t = transformation(record, ext)
-    corners = [t.apply(p) for p in ((x1, y1), (x2, y2), (x1, y2), (x2, y1))]
-    xs, ys = [p[0] for p in corners], [p[1] for p in corners]
-    return min(xs), min(ys), max(xs), max(ys)
