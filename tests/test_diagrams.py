@@ -71,6 +71,17 @@ def test_cli_bad_class_or_suffix_is_a_one_line_error(tmp_path, capsys):
     assert list(tmp_path.iterdir()) == []
 
 
+def test_cli_check_passes_on_the_library_and_fails_on_a_broken_one(tmp_path, capsys):
+    assert main(["diagram", "--check"]) == 0
+    assert "0 annotation problem(s)" in capsys.readouterr().err
+    broken = tmp_path / "P"
+    broken.mkdir()
+    (broken / "package.mo").write_text('package P "p"\n  model M "m"\n    Real x;\n  end M;\nend P;\n')
+    assert main(["diagram", "--check", "--library", str(broken)]) == 1
+    out = capsys.readouterr().out
+    assert "P.M: no Icon graphics" in out and "P.M.x: a Real without unit" in out
+
+
 def test_placement_maps_extent_then_rotates_about_zero_then_shifts_to_origin():
     record = Record("transformation", {"origin": [10, 20], "extent": [[-10, -5], [10, 5]], "rotation": 90})
     t = transformation(record, ((-100.0, -100.0), (100.0, 100.0)))
@@ -129,6 +140,49 @@ def test_reader_keeps_connects_in_loops_and_annotation_values():
     placement = cls.components[0].placement
     assert placement.get("transformation").get("rotation") == -90
     assert cls.annotation["Documentation"].get("info") == '<html>x = "y"</html>'
+
+
+MSL_STYLE = """within Lib.Examples;
+model Demo "written the way the Modelica Standard Library writes"
+
+  extends Lib.Icons.Example;
+
+  Lib.Parts.Body body(
+    L=1,
+    s(start=3, fixed=true),
+    m=1) annotation (Placement(transformation(extent={{-60,50},{-40,70}})));
+  parameter Lib.SI.SpringConstant c(final min=0, start=1)
+    "Spring constant";
+  extends
+    Lib.Interfaces.PartialWithHeatPort;
+protected
+  Lib.SI.Force f "Force";
+equation
+  connect(body.a, body.b)
+    annotation (Line(points={{-40,60},{-10,60}}, color={0,127,0}));
+  if f > 0 then c2 = 1; else c2 = 2; end if;
+  when sample(0, 1) then reinit(f, 0); end when;
+  annotation (Icon(graphics={
+    Line(visible=useHeatPort, points={{-100,-100},{-5,-80}}, pattern=LinePattern.Dot),
+    Rectangle(extent=DynamicSelect({{0,0},{20,20}}, {{0,0},{20,level}}),
+      fillColor=DynamicSelect({0,0,255}, if overflow then {255,0,0} else {0,0,255}))}),
+    experiment(StopTime=1.0, Interval=0.001));
+end Demo;
+"""
+
+
+def test_reader_reads_msl_style_sources():
+    within, (cls,) = parse_text(MSL_STYLE)
+    assert (within, cls.name) == ("Lib.Examples", "Lib.Examples.Demo")
+    assert [e.name for e in cls.extends] == ["Lib.Icons.Example", "Lib.Interfaces.PartialWithHeatPort"]
+    body, c, f = cls.components
+    assert body.modifiers == {"L": "1", "s": "(start=3, fixed=true)", "m": "1"} and body.placement is not None
+    assert (c.modifiers, c.description, f.protected) == ({"min": "0", "start": "1"}, "Spring constant", True)
+    assert [(x.a, x.b) for x in cls.connects] == [("body.a", "body.b")]
+    line, rect = cls.annotation["Icon"].get("graphics")
+    assert line.get("visible").text == "useHeatPort"
+    assert rect.get("extent") == [[0, 0], [20, 20]] and rect.get("fillColor") == [0, 0, 255]  # DynamicSelect: static
+    assert cls.annotation["experiment"].args == {"StopTime": 1.0, "Interval": 0.001}
 
 
 def test_rendered_pictures_in_the_repository_are_current(library, tmp_path):

@@ -8,6 +8,7 @@ a class's icon or diagram layer into shapes; :mod:`.render` writes them as SVG o
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from ..errors import InputError
@@ -30,6 +31,14 @@ def cmd_diagram(args: argparse.Namespace) -> int:
 
     folder = Path(args.library) if args.library else default_library()
     library = load_library(folder)
+    if args.check:
+        from .checks import all_problems
+
+        problems = all_problems(library)
+        for problem in problems:
+            print(problem)
+        print(f"{len(problems)} annotation problem(s) in {folder}", file=sys.stderr)
+        return 1 if problems else 0
     if args.figures:
         from .figures import render_figures
 
@@ -37,7 +46,7 @@ def cmd_diagram(args: argparse.Namespace) -> int:
             print(path)
         return 0
     if not args.cls:
-        raise InputError("name a CLASS to draw (or --figures)")
+        raise InputError("name a CLASS to draw (or --figures, --check)")
     name = args.cls
     if name not in library.classes and f"{folder.name}.{name}" in library.classes:
         name = f"{folder.name}.{name}"
@@ -56,5 +65,7 @@ def add_command(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--figures", action="store_true",
                    help="draw the documentation's figures (the cable layers, CABLAR) into --out "
                         "(default: the library's Resources/Images)")
+    p.add_argument("--check", action="store_true",
+                   help="check the library's annotations instead (placements, lines, icons, units); exit 1 on problems")
     p.add_argument("--library", help="package directory (default: modelica/CableRobots)")
     p.set_defaults(func=cmd_diagram)

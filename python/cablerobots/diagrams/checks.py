@@ -139,3 +139,9 @@ def unit_problems(library: Library) -> list[str]:
 
 def _modifier_names(cls: ModelicaClass) -> set[str]:
     return set(cls.short_modifiers)
+
+
+def all_problems(library: Library) -> list[str]:
+    """Every check above, in order."""
+    return (placement_problems(library) + connection_problems(library) + documentation_problems(library)
+            + unit_problems(library))

@@ -352,7 +352,7 @@ class _Parser:
             cls.extends.append(Extends(base, mods, annotation))
             return
         j = 0
-        while self.peek(j) is not None and self.peek(j).text in CLASS_PREFIXES | {"final"}:
+        while self.peek(j) is not None and self.peek(j).text in CLASS_PREFIXES:
             j += 1
         kind = self.peek(j)
         if kind is not None and kind.kind == "ident" and kind.text in CLASS_KINDS:
@@ -631,7 +631,6 @@ class Library:
 
     def __init__(self) -> None:
         self.classes: dict[str, ModelicaClass] = {}
-        self.roots: list[Path] = []
 
     def add_text(self, text: str, path: Path | None = None) -> list[ModelicaClass]:
         within, classes = parse_text(text, path)
@@ -655,7 +654,6 @@ class Library:
         top = folder / "package.mo"
         if not top.is_file():
             raise InputError(f"{folder} has no package.mo")
-        self.roots.append(folder)
         self.add_text(top.read_text(encoding="utf-8"), top)
         for entry in sorted(folder.iterdir()):
             if entry.is_dir() and (entry / "package.mo").is_file():
