@@ -86,7 +86,7 @@ equation
       Text(extent = {{95, 76}, {165, 70}}, textString = "(10)", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Right),
       Text(extent = {{-180, 70}, {100, 64}}, textString = "cable.mElm = mElm, cable.cstiff = kElm, cable.dAxial = dElm", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Left),
       Text(extent = {{-180, 64}, {100, 58}}, textString = "cable.deltaCable = deltaCable; T = cable.T", textColor = {0, 0, 0}, horizontalAlignment = TextAlignment.Left),
-      Text(extent = {{-195, -104}, {195, -114}}, textString = "parameter dialog (the paper's Figure 4): General nElm, l0; Physical properties mSpec, diam, E, rho, dAxial, cRot, dRot; Coordinates rB_0, bB, pP", textColor = {64, 64, 64})}),Icon(graphics = {
+      Text(extent = {{-195, -100}, {105, -110}}, textString = "parameter dialog (the paper's Figure 4): General nElm, l0; Physical properties mSpec, diam, E, rho, dAxial, cRot, dRot; Coordinates rB_0, bB, pP", textColor = {64, 64, 64})}),Icon(graphics = {
       Line(points = {{-100, 0}, {-66.7, -16.7}}, color = {64, 64, 64}, thickness = 0.5),
       Line(points = {{-66.7, -16.7}, {-33.3, -26.7}}, color = {64, 64, 64}, thickness = 0.5),
       Line(points = {{-33.3, -26.7}, {0, -30}}, color = {64, 64, 64}, thickness = 0.5),

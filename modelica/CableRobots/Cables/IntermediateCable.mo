@@ -57,10 +57,10 @@ equation
   // the chain: element i starts at mass i-1; its bending spring also needs the point before,
   // which is where element i-1 starts
   for i in 2:nElm loop
-    connect(elm[i - 1].frame_b, elm[i].frame_a) annotation(Line(points = {{10, 0}, {26, 0}, {26, -70}, {-104, -70}, {-104, 0}, {-90, 0}}, color = {95, 95, 95}, thickness = 0.5, pattern = LinePattern.Dash));
-    connect(elm[i - 1].vb, elm[i].va) annotation(Line(points = {{10, -20}, {20, -20}, {20, -62}, {-96, -62}, {-96, -20}, {-90, -20}}, color = {0, 127, 0}, pattern = LinePattern.Dash));
-    connect(elm[i - 1].frame_aOut, elm[i].frame_prev) annotation(Line(points = {{10, 35}, {38, 35}, {38, -86}, {-132, -86}, {-132, 35}, {-90, 35}}, color = {95, 95, 95}, thickness = 0.5, pattern = LinePattern.Dash));
-    connect(elm[i - 1].vaOut, elm[i].vPrev) annotation(Line(points = {{10, 20}, {32, 20}, {32, -78}, {-124, -78}, {-124, 20}, {-90, 20}}, color = {0, 127, 0}, pattern = LinePattern.Dash));
+    connect(elm[i - 1].frame_b, elm[i].frame_a) annotation(Line(points = {{10, 0}, {26, 0}, {26, -80}, {-104, -80}, {-104, 0}, {-90, 0}}, color = {95, 95, 95}, thickness = 0.5, pattern = LinePattern.Dash));
+    connect(elm[i - 1].vb, elm[i].va) annotation(Line(points = {{10, -20}, {20, -20}, {20, -74}, {-96, -74}, {-96, -20}, {-90, -20}}, color = {0, 127, 0}, pattern = LinePattern.Dash));
+    connect(elm[i - 1].frame_aOut, elm[i].frame_prev) annotation(Line(points = {{10, 35}, {38, 35}, {38, -92}, {-132, -92}, {-132, 35}, {-90, 35}}, color = {95, 95, 95}, thickness = 0.5, pattern = LinePattern.Dash));
+    connect(elm[i - 1].vaOut, elm[i].vPrev) annotation(Line(points = {{10, 20}, {32, 20}, {32, -86}, {-124, -86}, {-124, 20}, {-90, 20}}, color = {0, 127, 0}, pattern = LinePattern.Dash));
   end for;
   // the extra spring from the last mass to frame_b (no bending spring: the platform end is a pin)
   connect(elm[nElm].frame_b, springDamperParallel.frame_a) annotation(Line(points = {{10, 0}, {80, 0}}, color = {95, 95, 95}, thickness = 0.5));
@@ -69,7 +69,8 @@ equation
   connect(vb, springDamperParallel.vb) annotation(Line(points = {{140, -120}, {140, -60}, {128, -60}, {128, -30}}, color = {0, 127, 0}));
   annotation(
     Diagram(coordinateSystem(extent = {{-200, -120}, {200, 120}}), graphics = {
-      Text(extent = {{-140, -92}, {50, -100}}, textString = "dashed: for i in 2:nElm, elm[i-1] (right) to elm[i] (left)", textColor = {64, 64, 64}),
+      Text(extent = {{44, -76}, {124, -84}}, textString = "dashed: for i in 2:nElm,", textColor = {64, 64, 64}, horizontalAlignment = TextAlignment.Left),
+      Text(extent = {{44, -84}, {124, -92}}, textString = "elm[i-1] to elm[i]", textColor = {64, 64, 64}, horizontalAlignment = TextAlignment.Left),
       Text(extent = {{-195, -104}, {195, -112}}, textString = "for i in 1:nElm: elm[i].deltaL = deltaCable/(nElm+1), elm[i].mElm = mElm, elm[i].cElm = cstiff, elm[i].dElm = dAxial", textColor = {0, 0, 127}),
       Text(extent = {{-195, -112}, {120, -120}}, textString = "springDamperParallel.lRest = lRest0 + deltaCable/(nElm+1), .c = cstiff, .d = dAxial; T = springDamperParallel.T", textColor = {0, 0, 127})}),Icon(graphics = {
       Line(points = {{-100, 0}, {-50, 0}}, color = {64, 64, 64}, thickness = 0.5),
