@@ -79,9 +79,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--fmus", help=FMUS_HELP)
     p.set_defaults(func=cmd_library)
 
-    from . import studies
+    from . import diagrams, studies
 
     studies.add_commands(sub)
+    diagrams.add_command(sub)
     return parser
 
 
