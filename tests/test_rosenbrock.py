@@ -85,7 +85,7 @@ class RbLib:
         self.dll.rbt_set_matrix.argtypes = [_dp, ctypes.c_int]
 
     def run(self, pid, x0, t0, tend, par=(), ncomm=1, rtol=1e-6, atol=None, hmax=0.0,
-            h0=0.0, max_steps=0, fd=False, traj=False, reset=False) -> Run:
+            h0=0.0, max_steps=0, fd=False, traj=False, reset=False, reuse=0) -> Run:
         n = self.dll.rbt_dim(pid)
         x = np.array(x0, dtype=float).reshape(n)
         p = np.zeros(4)
@@ -97,7 +97,7 @@ class RbLib:
         t_out, stats, hinfo = np.zeros(1), np.zeros(8, np.int64), np.zeros(3)
         rc = self.dll.rbt_run(pid, p, t0, tend, ncomm, rtol,
                               None if a is None else a.ctypes.data, hmax, h0, max_steps,
-                              int(fd) | (2 if reset else 0), x, t_out, stats, hinfo,
+                              int(fd) | (2 if reset else 0) | (reuse << 8), x, t_out, stats, hinfo,
                               None if tr is None else tr.ctypes.data)
         return Run(rc, x, t_out[0], stats, hinfo,
                    None if tr is None else tr.reshape(ncomm, n))
@@ -612,3 +612,89 @@ def test_strerror(lib):
     msgs = [lib.dll.rb_strerror(c).decode() for c in range(8)]
     assert all(msgs) and len(set(msgs)) == 8
     assert "unknown" in lib.dll.rb_strerror(42).decode()
+
+
+# --------------------------------------------------------------------------------------
+# 7. Jacobian and LU reuse (s->jac_reuse > 0)
+# --------------------------------------------------------------------------------------
+def test_embedded_formula_sees_a_lagged_jacobian(lib):
+    # With W built from a lagged A = J + E, RODAS4 is a W-method whose order-2 defect is
+    # sum_i b_i gamma_i (gamma_i with the diagonal): the embedded formula's defect is far
+    # larger than the solution's, so the error estimate k_6 over-reports the lag error.
+    g, _, _, a, c, m = lib.tableau()
+    gam = np.linalg.inv(np.eye(6) / g - c)
+    gamma_i = gam.sum(axis=1)
+    main, embedded = m @ gam @ gamma_i, a[5] @ gam @ gamma_i
+    assert abs(main) < 0.05 and abs(embedded) > 10 * abs(main), (main, embedded)
+
+
+def _check_reuse_stats(r: Run):
+    assert r.nsteps == r.naccepted + r.nrejected and r.nfev == r.rhs_calls
+    assert r.nlu <= r.nsteps and r.njev <= r.nlu
+
+
+@pytest.mark.parametrize("fd", [False, True], ids=["exact_jac", "fd_jac"])
+def test_reuse_van_der_pol(lib, reference, fd):
+    ref = reference("vdp")
+    plain = lib.run(P_VDP, [2.0, 0.0], 0.0, VDP_T, par=[MU], rtol=1e-6, atol=1e-10, fd=fd)
+    r = lib.run(P_VDP, [2.0, 0.0], 0.0, VDP_T, par=[MU], rtol=1e-6, atol=1e-10, fd=fd, reuse=20)
+    assert r.rc == RB_OK and r.t == VDP_T
+    err, err_plain = relerr(r.x, ref), relerr(plain.x, ref)
+    print(f"VdP reuse (fd={fd}): rel err {err:.2e} (plain {err_plain:.2e}), steps "
+          f"{r.naccepted}+{r.nrejected} (plain {plain.naccepted}+{plain.nrejected}), "
+          f"njev {r.njev} (plain {plain.njev}), nlu {r.nlu} (plain {plain.nlu})")
+    assert err < 1e-4
+    _check_reuse_stats(r)
+    assert r.njev < plain.njev  # the price: steps rejected with a lagged J, retried with a fresh one
+
+
+def test_reuse_robertson(lib, reference):
+    ref = reference("rober")
+    atol = [1e-10, 1e-14, 1e-10]
+    plain = lib.run(P_ROBER, [1.0, 0.0, 0.0], 0.0, ROBER_T, rtol=1e-6, atol=atol, ncomm=100)
+    r = lib.run(P_ROBER, [1.0, 0.0, 0.0], 0.0, ROBER_T, rtol=1e-6, atol=atol, ncomm=100, reuse=20)
+    assert r.rc == RB_OK and r.t == ROBER_T
+    print(f"Robertson reuse: rel err {relerr(r.x, ref):.2e} (plain {relerr(plain.x, ref):.2e}), "
+          f"njev {r.njev}/{plain.njev}, nlu {r.nlu}/{plain.nlu}")
+    # correct, but no cheaper here: the lag is rejected so often that more J are evaluated
+    assert relerr(r.x, ref) < 1e-4 and abs(r.x.sum() - 1.0) < 1e-8
+    _check_reuse_stats(r)
+
+
+@pytest.mark.parametrize("age", [5, 1000])
+def test_reuse_meets_the_tolerance(lib, age):
+    # the error control keeps accounting for the lag, however old the Jacobian may get:
+    # the error stays proportional to the tolerance, as without reuse
+    for rtol in (1e-4, 1e-6, 1e-8):
+        r = lib.run(P_KAPS, [1.0, 1.0], 0.0, 2.0, par=[1e-8], rtol=rtol, atol=rtol * 1e-6, reuse=age)
+        err = relerr(r.x, np.exp([-4.0, -2.0]))
+        assert r.rc == RB_OK and err < 10 * rtol, (rtol, err)
+    # a lagged df/dt too (x' = -x + sin t)
+    r = lib.run(P_NONAUT, [1.0], 0.0, 10.0, rtol=1e-6, atol=1e-10, reuse=age)
+    assert r.rc == RB_OK and relerr(r.x, nonaut_exact(10.0)) < 1e-5
+
+
+def test_reuse_across_communication_steps(lib):
+    # a constant Jacobian (stiff linear system): kept across rb_advance calls, with equal steps
+    # between the communication points and h held, so one J and few factorisations serve
+    # hundreds of steps; the answer is the plain method's
+    tend, ncomm = 10.0, 1000
+    args = dict(par=[1e6], rtol=1e-8, atol=1e-12, ncomm=ncomm)
+    plain = lib.run(P_STIFF2, [2.0, 0.0], 0.0, tend, **args)
+    r = lib.run(P_STIFF2, [2.0, 0.0], 0.0, tend, reuse=100, **args)
+    assert r.rc == RB_OK and r.t == tend
+    print(f"{ncomm} calls with reuse: {r.naccepted}+{r.nrejected} steps, njev {r.njev}, "
+          f"nlu {r.nlu} (plain {plain.njev}, {plain.nlu})")
+    assert relerr(r.x, stiff2_exact(tend)) < 1e-6 and relerr(r.x, plain.x) < 1e-6
+    assert r.nrejected <= plain.nrejected + 1
+    assert r.njev <= r.naccepted / 50 + 1 and r.nlu <= r.naccepted / 5
+    # rb_reset forgets the kept Jacobian: at least one evaluation per call again
+    reset = lib.run(P_STIFF2, [2.0, 0.0], 0.0, tend, par=[1e6], rtol=1e-8, atol=1e-12, ncomm=100,
+                    reuse=100, reset=True)
+    assert reset.rc == RB_OK and reset.njev >= 100
+
+
+def test_reuse_off_is_plain_rodas4(lib):
+    # jac_reuse = 0 keeps the counters of the plain method exactly
+    r = lib.run(P_VDP, [2.0, 0.0], 0.0, 100.0, par=[MU], rtol=1e-6, atol=1e-10, reuse=0)
+    _check_stats(r)

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import hashlib
 import os
 import platform
+import re
 import shutil
 import subprocess
 import zipfile
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from ..errors import ExportError
@@ -36,20 +39,89 @@ def platform_folder() -> str:
     return f"win{bits}"
 
 
+# The generated model code is long straight-line code: -O1 compiles it in about half the time
+# of -O2 and runs as fast (cablerobots bench); the hand-written wrapper and solver get -O2.
+GENERATED_OPTIMISATION = "-O1"
+COMPILE_JOBS = 2
+_CACHE_ENTRIES = 64  # compiled generated objects kept (newest first)
+
+
+def object_cache_dir() -> Path:
+    """Where compiled objects of generated code are kept: $CABLEROBOTS_OBJECT_CACHE, else
+    ~/.cache/cablerobots/objects ($XDG_CACHE_HOME respected)."""
+    if os.environ.get("CABLEROBOTS_OBJECT_CACHE"):
+        return Path(os.environ["CABLEROBOTS_OBJECT_CACHE"])
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    return base / "cablerobots" / "objects"
+
+
+def _local_headers(source: Path, include_dirs: list[Path]) -> list[Path]:
+    """The quoted #include files of ``source`` found in ``include_dirs``, recursively."""
+    found: list[Path] = []
+    todo = [source]
+    while todo:
+        for name in re.findall(r'^\s*#\s*include\s*"([^"]+)"', todo.pop().read_text(errors="replace"), re.MULTILINE):
+            for folder in include_dirs:
+                candidate = folder / name
+                if candidate.is_file() and candidate not in found:
+                    found.append(candidate)
+                    todo.append(candidate)
+                    break
+    return found
+
+
+def _compile_object(cc: str, flags: list[str], source: Path, include_dirs: list[Path], out: Path,
+                    cache: Path | None) -> Path:
+    """gcc -c, or a copy of the object compiled before from the same text and flags."""
+    key = None
+    if cache is not None:
+        h = hashlib.sha256("\0".join([cc, *flags]).encode())
+        for path in [source, *_local_headers(source, include_dirs)]:
+            h.update(path.name.encode() + b"\0" + path.read_bytes())
+        key = cache / f"{h.hexdigest()[:32]}.o"
+        if key.is_file():
+            shutil.copyfile(key, out)
+            os.utime(key)
+            return out
+    command = [cc, "-c", *flags, *[f"-I{d}" for d in include_dirs], str(source), "-o", str(out)]
+    result = subprocess.run(command, capture_output=True, text=True)
+    if result.returncode != 0:
+        first = next((ln for ln in result.stderr.splitlines() if "error" in ln), result.stderr.strip()[:300])
+        raise ExportError(f"gcc failed for {source.name}: {first}")
+    if key is not None:
+        try:
+            key.parent.mkdir(parents=True, exist_ok=True)
+            partial = key.with_name(f"{key.name}.{os.getpid()}.part")
+            shutil.copyfile(out, partial)
+            os.replace(partial, key)
+            for old in sorted(key.parent.glob("*.o"), key=lambda q: q.stat().st_mtime, reverse=True)[_CACHE_ENTRIES:]:
+                old.unlink(missing_ok=True)
+        except OSError:
+            pass  # a read-only or full cache only costs the next build its time
+    return out
+
+
 def compile_shared_library(sources: GeneratedSources, optimisation: str = "-O2") -> Path:
-    """gcc: wrapper + integrator + CasADi functions -> <identifier>.so."""
+    """gcc: wrapper + integrator + CasADi functions -> <identifier>.so.
+
+    Every file becomes an object of its own, two at a time; objects of the generated code come
+    from the object cache (:func:`object_cache_dir`) when their text was compiled before."""
     cc = os.environ.get("CC", "gcc")
     if shutil.which(cc) is None:
         raise ExportError(f"C compiler {cc!r} not found on PATH (install gcc)")
     out = sources.directory / f"{sources.model_identifier}.so"
-    command = [
-        cc, "-shared", "-fPIC", optimisation, "-std=gnu99", "-fvisibility=hidden",
-        "-DCASADI_SYMBOL_EXPORT=", f"-I{fmi_headers()}", f"-I{sources.directory}", f"-I{WRAPPER_DIR}",
-        str(WRAPPER_DIR / "fmu_wrapper.c"), str(WRAPPER_DIR / "rosenbrock.c"),
-        str(WRAPPER_DIR / "sparse_lu.c"),
-        *[str(c) for c in sources.c_files], "-lm", "-o", str(out),
-    ]
-    result = subprocess.run(command, capture_output=True, text=True)
+    include_dirs = [fmi_headers(), sources.directory, WRAPPER_DIR]
+    common = ["-fPIC", "-std=gnu99", "-fvisibility=hidden", "-DCASADI_SYMBOL_EXPORT="]
+    jobs = [(WRAPPER_DIR / name, [optimisation, *common], None)
+            for name in ("fmu_wrapper.c", "rosenbrock.c", "sparse_lu.c")]
+    jobs += [(c, [GENERATED_OPTIMISATION, *common], object_cache_dir()) for c in sources.c_files]
+    jobs.sort(key=lambda job: -job[0].stat().st_size)  # the longest first
+    with ThreadPoolExecutor(COMPILE_JOBS) as pool:
+        objects = list(pool.map(lambda job: _compile_object(cc, job[1], job[0], include_dirs,
+                                                              sources.directory / f"{job[0].stem}.o", job[2]),
+                                jobs))
+    result = subprocess.run([cc, "-shared", *[str(o) for o in objects], "-lm", "-o", str(out)],
+                            capture_output=True, text=True)
     if result.returncode != 0:
         first = next((ln for ln in result.stderr.splitlines() if "error" in ln), result.stderr.strip()[:300])
         raise ExportError(f"gcc failed for {sources.model_identifier}: {first}")

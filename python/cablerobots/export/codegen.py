@@ -134,12 +134,33 @@ def plan_jacobian(xdot: ca.SX, x: ca.SX, inputs: list[ca.SX], forward_cost: int
     return hybrid, symbolic
 
 
-def model_functions(model: OdeModel) -> tuple[list[ca.Function], JacobianColoring]:
+def symbolic_jacobian(xdot: ca.SX, x: ca.SX, t: ca.SX) -> tuple[JacobianColoring, ca.SX, ca.SX]:
+    """The whole of d(xdot)/dx as one sparse SX Jacobian, in the layout of the coloured plan
+    with no colours: the compressed part is d(xdot)/dt alone, every nonzero is symbolic."""
+    sparsity = ca.jacobian_sparsity(xdot, x)
+    plan = color_columns(sparsity)
+    jacobian = ca.jacobian(xdot, x)
+    sym = jacobian.sparsity()
+    nx = x.shape[0]
+    position = {(sym.row()[k], j): k for j in range(sym.size2()) for k in range(sym.colind()[j], sym.colind()[j + 1])}
+    plan.color = [0] * nx
+    plan.n_colors = 0
+    plan.source = [nx + position[(i, j)] for j in range(nx) for i in plan.row[plan.colind[j]:plan.colind[j + 1]]]
+    plan.dense_rows = list(range(nx))
+    plan.n_symbolic = sym.nnz()
+    return plan, ca.densify(ca.jacobian(xdot, t)), jacobian.nz[:]
+
+
+def model_functions(model: OdeModel, jacobian: str = "colored") -> tuple[list[ca.Function], JacobianColoring]:
     """The CasADi functions the wrapper calls (see fmu_wrapper.c).
 
-    The Jacobian and the directional derivatives are built in MX on top of the SX right-hand
-    side: one forward sweep of the SX function per colour of the Jacobian, in a loop, instead
-    of a symbolic Jacobian whose C code would be several times the size of the model."""
+    ``jacobian`` = "colored": the Jacobian and the directional derivatives are built in MX on
+    top of the SX right-hand side: one forward sweep of the SX function per colour of the
+    Jacobian, in a loop, and the densest rows symbolically (:func:`plan_jacobian`);
+    "symbolic": one sparse SX Jacobian (:func:`symbolic_jacobian`); "auto": the one with fewer
+    CasADi instructions."""
+    if jacobian not in ("colored", "symbolic", "auto"):
+        raise ValueError(f"unknown Jacobian option {jacobian!r}")
     t, x, u, p, cp, xs = model.t, model.x, model.u, model.p, model.cp, model.xs
     nx, nu = x.shape[0], u.shape[0]
     dense = ca.densify
@@ -153,20 +174,29 @@ def model_functions(model: OdeModel) -> tuple[list[ca.Function], JacobianColorin
     # Jacobian columns by colour, plus one column for d(xdot)/dt; the densest rows symbolically.
     forward = rhs.forward(1)
     coloring, symbolic = plan_jacobian(model.xdot, x, [t, x, u, p, cp], forward.n_instructions())
-    ncol = coloring.n_colors + 1
-    seed_x = np.zeros((nx, ncol))
-    for j, c in enumerate(coloring.color):
-        seed_x[j, c] = 1.0
-    seed_t = np.zeros((1, ncol))
-    seed_t[0, -1] = 1.0
-    sweep = forward.map(ncol, "serial")
-    xdot = rhs(*args)
-    compressed = sweep(*args, xdot, ca.DM(seed_t), ca.DM(seed_x), ca.DM.zeros(nu, ncol),
-                       ca.DM.zeros(p.shape[0], ncol), ca.DM.zeros(cp.shape[0], ncol))
-    rows = ca.MX(0, 1)
-    if symbolic is not None:
-        rows = ca.Function("cr_dense_rows", [t, x, u, p, cp], [symbolic.nz[:]])(*args)
-    jac = ca.Function("cr_jac", args, [dense(compressed), dense(rows)])
+    jac = None
+    if jacobian != "colored" and nx:
+        whole, dfdt, nonzeros = symbolic_jacobian(model.xdot, x, t)
+        candidate = ca.Function("cr_jac", [t, x, u, p, cp], [dfdt, nonzeros])
+        colored_cost = forward.n_instructions() * (coloring.n_colors + 1) + (
+            0 if symbolic is None else ca.Function("rows", [t, x, u, p, cp], [symbolic]).n_instructions())
+        if jacobian == "symbolic" or candidate.n_instructions() < colored_cost:
+            coloring, jac = whole, candidate
+    if jac is None:
+        ncol = coloring.n_colors + 1
+        seed_x = np.zeros((nx, ncol))
+        for j, c in enumerate(coloring.color):
+            seed_x[j, c] = 1.0
+        seed_t = np.zeros((1, ncol))
+        seed_t[0, -1] = 1.0
+        sweep = forward.map(ncol, "serial")
+        xdot = rhs(*args)
+        compressed = sweep(*args, xdot, ca.DM(seed_t), ca.DM(seed_x), ca.DM.zeros(nu, ncol),
+                           ca.DM.zeros(p.shape[0], ncol), ca.DM.zeros(cp.shape[0], ncol))
+        rows = ca.MX(0, 1)
+        if symbolic is not None:
+            rows = ca.Function("cr_dense_rows", [t, x, u, p, cp], [symbolic.nz[:]])(*args)
+        jac = ca.Function("cr_jac", args, [dense(compressed), dense(rows)])
     # Directional derivatives of (xdot, outputs) along (dx, du).
     mdx, mdu = ca.MX.sym("dx", nx), ca.MX.sym("du", nu)
     nominal = rhs_y(*args)
@@ -194,18 +224,26 @@ def generate(model: OdeModel, model_identifier: str, experiment: Experiment, dir
     ``linear_solver`` of the Co-Simulation integrator: "auto" (sparse LU when it pays, see
     :func:`.sparsity.plan`), "sparse" or "dense"."""
     directory.mkdir(parents=True, exist_ok=True)
-    functions, coloring = model_functions(model)
+    functions, coloring = model_functions(model, jacobian="auto")
     lu = sparsity.plan(len(coloring.color), coloring.colind, coloring.row, linear_solver)
-    generator = ca.CodeGenerator("model_funcs.c", {"with_header": True, "casadi_real": "double"})
-    for f in functions:
-        generator.add(f)
-    generator.generate(str(directory) + "/")
+    # The Jacobian, the largest function, goes to a file of its own so that gcc can compile
+    # the two files in parallel; model_funcs.h declares both.
+    c_files = []
+    for name, members in (("model_funcs", [f for f in functions if f.name() != "cr_jac"]),
+                          ("model_jac", [f for f in functions if f.name() == "cr_jac"])):
+        generator = ca.CodeGenerator(f"{name}.c", {"with_header": True, "casadi_real": "double"})
+        for f in members:
+            generator.add(f)
+        generator.generate(str(directory) + "/")
+        c_files.append(directory / f"{name}.c")
+    header = directory / "model_funcs.h"
+    header.write_text(header.read_text() + '#include "model_jac.h"\n')
     variables = ordered_variables(model)
     (directory / "model_data.h").write_text(_model_data(model, variables, model_identifier, guid, coloring, lu))
     description = directory / "modelDescription.xml"
     description.write_text(_model_description(model, variables, model_identifier, guid, experiment, fmi_type))
-    c_file = directory / "model_funcs.c"
-    return GeneratedSources(directory, model_identifier, guid, [c_file], description, c_file.stat().st_size)
+    return GeneratedSources(directory, model_identifier, guid, c_files, description,
+                            sum(c.stat().st_size for c in c_files))
 
 
 def _c_double(value: float | None) -> str:

@@ -37,6 +37,14 @@
 #endif
 #endif
 
+/* Co-Simulation: the Rosenbrock solver may keep J and the factors of W for up to this many
+ * accepted steps, across doStep calls too (rosenbrock.h, jac_reuse).  Off (0, a fresh J every
+ * step) by default: on CABLAR the lagged J made RODAS4 reject about every other step (see
+ * cablerobots bench); cablerobots_solver_reuse() turns it on per instance. */
+#ifndef CR_JAC_REUSE
+#define CR_JAC_REUSE 0
+#endif
+
 #define OFF_X 0
 #define OFF_XD (OFF_X + NX)
 #define OFF_Z (OFF_XD + NX)
@@ -84,6 +92,8 @@ typedef struct {
 #endif
     double tolerance;
     int tolerance_defined;
+    int jac_reuse;  /* the solver's jac_reuse (CR_JAC_REUSE unless cablerobots_solver_reuse) */
+    double h_hold;  /* the solver's h_hold (0: its default) */
     /* first-order input derivatives (fmi2SetRealInputDerivatives): during a step the
      * inputs follow u(t) = u_step[i] + du[i] (t - t_step) */
     double du[DIM(NU)];
@@ -290,12 +300,16 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     for (i = 0; i < NR; i++) m->R[i] = R_START[i];
     m->state = ST_INSTANTIATED;
     m->tolerance = 1e-6;
+    m->jac_reuse = CR_JAC_REUSE;
     return m;
 }
+
+static void append_solver_statistics(Model *m);
 
 void fmi2FreeInstance(fmi2Component c) {
     Model *m = (Model *)c;
     if (!m) return;
+    append_solver_statistics(m);
     if (m->rb) rb_free(m->rb);
 #if USE_SPARSE_LU
     release(m, m->lu_dense);
@@ -345,6 +359,8 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
             return fail(m, "%s", "out of memory for the integrator");
         }
         m->rb->rtol = m->tolerance;
+        m->rb->jac_reuse = m->jac_reuse;
+        if (m->h_hold > 0) m->rb->h_hold = m->h_hold;
         for (i = 0; i < NX; i++) m->atol[i] = m->tolerance * STATE_NOMINAL[i];
         m->rb->atol = m->atol;
 #if USE_SPARSE_LU
@@ -831,4 +847,59 @@ fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2Stri
     (void)s;
     (void)v;
     return no_status((Model *)c);
+}
+
+/* ------------------------------------------------- solver statistics (not FMI) --- */
+/* The Co-Simulation solver's counters since fmi2ExitInitializationMode, for benchmarks:
+ * out[0..6] = steps attempted, accepted, rejected, right-hand sides, Jacobians,
+ * factorisations of W, factorisations that fell back to the dense LU.  Returns the number
+ * of counters written (0 without a Co-Simulation solver). */
+FMI2_Export int cablerobots_solver_statistics(fmi2Component c, long out[7]) {
+    Model *m = (Model *)c;
+    if (!m || !m->rb || !out) return 0;
+    out[0] = m->rb->nsteps;
+    out[1] = m->rb->naccepted;
+    out[2] = m->rb->nrejected;
+    out[3] = m->rb->nfev;
+    out[4] = m->rb->njev;
+    out[5] = m->rb->nlu;
+#if USE_SPARSE_LU
+    out[6] = m->lu_fallbacks;
+#else
+    out[6] = 0;
+#endif
+    return 7;
+}
+
+/* With CABLEROBOTS_SOLVER_STATS=<file> in the environment, fmi2FreeInstance appends the
+ * counters above to that file as one JSON line (for `cablerobots bench`, whatever drives
+ * the FMU). */
+static void append_solver_statistics(Model *m) {
+    long v[7];
+    const char *path = getenv("CABLEROBOTS_SOLVER_STATS");
+    FILE *f;
+    if (!path || !*path || cablerobots_solver_statistics(m, v) != 7) return;
+    f = fopen(path, "a");
+    if (!f) return;
+    fprintf(f, "{\"steps\": %ld, \"accepted\": %ld, \"rejected\": %ld, \"rhs\": %ld, "
+               "\"jacobians\": %ld, \"lu_factorisations\": %ld, \"dense_fallbacks\": %ld, "
+               "\"jac_reuse\": %d, \"time\": %.17g}\n",
+            v[0], v[1], v[2], v[3], v[4], v[5], v[6], m->rb->jac_reuse, m->time);
+    fclose(f);
+}
+
+/* Sets the Jacobian reuse of the Co-Simulation solver (rosenbrock.h: jac_reuse, h_hold;
+ * h_hold <= 0: the solver's default), at any time after fmi2Instantiate, for benchmarks
+ * against the plain method.  Returns 0, or -1 for a bad argument. */
+FMI2_Export int cablerobots_solver_reuse(fmi2Component c, int jac_reuse, double h_hold) {
+    Model *m = (Model *)c;
+    if (!m || jac_reuse < 0) return -1;
+    m->jac_reuse = jac_reuse;
+    m->h_hold = h_hold > 0 ? h_hold : 0.0;
+    if (m->rb) {
+        m->rb->jac_reuse = jac_reuse;
+        m->rb->h_hold = h_hold > 0 ? h_hold : 1.2;
+        rb_forget_jacobian(m->rb);
+    }
+    return 0;
 }

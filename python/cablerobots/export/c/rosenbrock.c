@@ -26,7 +26,8 @@
  *   err = k_6                 (the embedded solution is x1 - k_6 = stage 6)
  * One LU factorisation of W per step attempt, reused by the 6 solves: the built-in dense
  * LU with partial pivoting, or the caller's linear solver (rb_set_linear_solver, e.g. the
- * sparse LU of sparse_lu.c), which evaluates the Jacobian itself.
+ * sparse LU of sparse_lu.c), which evaluates the Jacobian itself.  With jac_reuse (see
+ * rosenbrock.h) J is kept over several steps and the factors of W while h stays the same.
  *
  * Step-size control: weighted RMS norm with weights
  *   w_i = atol_i + rtol * max(|x0_i|, |x1_i|),
@@ -241,6 +242,8 @@ rb_solver *rb_create(int n)
     s->safety = 0.9;
     s->fac_min = 0.2;
     s->fac_max = 6.0;
+    s->jac_reuse = 0;
+    s->h_hold = 1.2;
     s->atol_default = (double *)malloc(m * sizeof(double));
     s->J = (double *)malloc(nn * sizeof(double));
     s->LU = (double *)malloc(nn * sizeof(double));
@@ -291,6 +294,17 @@ void rb_reset(rb_solver *s)
     s->err_acc = 1.0;
     s->have_acc = 0;
     s->last_rejected = 0;
+    rb_forget_jacobian(s);
+}
+
+void rb_forget_jacobian(rb_solver *s)
+{
+    if (!s)
+        return;
+    s->jac_kept = 0;
+    s->jac_age = 0;
+    s->lu_kept = 0;
+    s->lu_h = 0.0;
 }
 
 int rb_set_linear_solver(rb_solver *s, rb_lsetup_fn lsetup, rb_lsolve_fn lsolve)
@@ -359,6 +373,8 @@ static int eval_jacobian(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, 
     memset(s->J, 0, nn * sizeof(double));
     memset(s->dfdt, 0, (size_t)n * sizeof(double));
     s->njev++;
+    s->lu_kept = 0;
+    s->jac_age = 0;
     if (jac) {
         if (jac(ctx, t, x, s->J, s->dfdt) != 0)
             return RB_JAC_FAILED;
@@ -391,6 +407,22 @@ static int eval_jacobian(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, 
     if (!all_finite(s->J, (int)nn) || !all_finite(s->dfdt, n))
         return RB_JAC_FAILED;
     return RB_OK;
+}
+
+/* df/dt at a new point while J is kept (jac_reuse): a forward difference in t, one f
+ * evaluation.  A lagged df/dt costs as much accuracy as a lagged J, and more often: in a
+ * driven system it changes with every input sample.  Returns 1, or 0 if f failed. */
+static int refresh_dfdt(rb_solver *s, void *ctx, rb_rhs_fn rhs, double t, const double *x)
+{
+    int n = s->n, i;
+    double dt = sqrt(DBL_EPSILON) * fmax(1e-5, fabs(t));
+    dt = (t + dt) - t;
+    s->nfev++;
+    if (rhs(ctx, t + dt, x, s->fstage) != 0 || !all_finite(s->fstage, n))
+        return 0;
+    for (i = 0; i < n; ++i)
+        s->dfdt[i] = (s->fstage[i] - s->f0[i]) / dt;
+    return 1;
 }
 
 /* ------------------------------------------------------------------------ */
@@ -512,8 +544,8 @@ static int rodas_stages(rb_solver *s, void *ctx, rb_rhs_fn rhs, double t, double
 int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp, double tend,
                double *x)
 {
-    int n, i, have_f0 = 0, have_jac = 0, have_prev = 0, fail = FAIL_NONE;
-    double t, tprev = 0.0, h, hmax, rtol, safety, fac_min, fac_max;
+    int n, i, have_f0 = 0, have_prev = 0, fail = FAIL_NONE, reuse, jac_fresh = 0;
+    double t, tprev = 0.0, h, hmax, rtol, safety, fac_min, fac_max, h_hold;
     const double *atol;
     long max_steps, attempts = 0;
 
@@ -546,6 +578,11 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
     h = s->h;
     if (!(h > 0.0) || !isfinite(h))
         h = 0.0;
+    /* s->jac_kept: J (and df/dt) valid, at this point or, with reuse, an earlier one */
+    reuse = s->jac_reuse > 0;
+    h_hold = (s->h_hold >= 1.0 && isfinite(s->h_hold)) ? s->h_hold : 1.0;
+    if (!reuse)
+        s->jac_kept = 0;
 
     while (t < tend) {
         const double hmin = 16.0 * DBL_EPSILON * fmax(fabs(t), fabs(tend));
@@ -571,7 +608,7 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
                 memcpy(x, s->xprev, (size_t)n * sizeof(double));
                 t = tprev;
                 have_prev = 0;
-                have_jac = 0;
+                s->jac_kept = 0;
                 s->naccepted--;
                 s->nrejected++;
                 s->last_rejected = 1;
@@ -585,6 +622,8 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
                 continue;
             }
             have_f0 = 1;
+            if (reuse && s->jac_kept && !refresh_dfdt(s, ctx, rhs, t, x))
+                s->jac_kept = 0; /* f failed just after t: evaluate J and df/dt afresh */
         }
         if (rem <= hmin || !isfinite(1.0 / (rem * RB_GAMMA))) {
             /* a sliver of an interval (rounding in the caller's time grid): one explicit
@@ -601,13 +640,14 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
             t = tend;
             break;
         }
-        if (!have_jac && !s->lsetup) {
+        if (!s->jac_kept && !s->lsetup) {
             rc = eval_jacobian(s, ctx, rhs, jac, t, x);
             if (rc != RB_OK) {
                 *tp = t;
                 return rc;
             }
-            have_jac = 1;
+            s->jac_kept = 1;
+            jac_fresh = 1;
         }
         if (h == 0.0) {
             h = initial_step(s, ctx, rhs, t, x, atol, fmin(rem, hmax));
@@ -622,6 +662,9 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
         if (1.1 * h >= rem) {
             h_use = rem;
             last = 1;
+        } else if (reuse) {
+            /* equal pieces, which can share the factors of W */
+            h_use = rem / ceil(rem / (1.1 * h));
         } else if (2.0 * h > rem) {
             h_use = 0.5 * rem;
         } else {
@@ -637,20 +680,27 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
         s->nsteps++;
 
         /* W = I/(h*gamma) - J, factorised once for all stages */
-        if (s->lsetup) {
+        if (reuse && s->jac_kept && s->lu_kept && fabs(h_use - s->lu_h) <= 1e-10 * s->lu_h) {
+            rc = 0; /* W of the kept J and, to rounding, of this h: its factors serve again */
+        } else if (s->lsetup) {
             /* the caller's solver; it evaluates J (and dfdt) at the first attempt from (t, x) */
-            const int jac_ok = have_jac;
+            const int jac_ok = s->jac_kept;
             if (!jac_ok) {
                 memset(s->dfdt, 0, (size_t)n * sizeof(double));
                 s->njev++;
+                s->jac_age = 0;
+                jac_fresh = 1;
             }
             s->nlu++;
             rc = s->lsetup(ctx, t, x, jac_ok, 1.0 / (h_use * RB_GAMMA), s->dfdt);
             if (rc < 0 || (!jac_ok && !all_finite(s->dfdt, n))) {
+                s->jac_kept = s->lu_kept = 0;
                 *tp = t;
                 return RB_JAC_FAILED;
             }
-            have_jac = 1;
+            s->jac_kept = 1;
+            s->lu_kept = (rc == 0);
+            s->lu_h = h_use;
         } else {
             const size_t nn = (size_t)n * (size_t)n;
             const double diag = 1.0 / (h_use * RB_GAMMA);
@@ -660,6 +710,8 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
                 s->LU[(size_t)i * (size_t)n + (size_t)i] += diag;
             s->nlu++;
             rc = lu_factor(s->LU, s->piv, n);
+            s->lu_kept = (rc == 0);
+            s->lu_h = h_use;
         }
         if (rc != 0) {
             fail = FAIL_SINGULAR;
@@ -712,7 +764,9 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
                     memcpy(x, s->xnew, (size_t)n * sizeof(double));
                     t = last ? tend : t + h_use;
                     have_f0 = 0;
-                    have_jac = 0;
+                    if (!reuse || ++s->jac_age >= s->jac_reuse)
+                        s->jac_kept = 0;
+                    jac_fresh = 0;
                     fail = FAIL_NONE;
 
                     /* A step shortened to hit tend must not shrink the natural step
@@ -723,6 +777,8 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
                         if (h_use < h && ratio >= 1.0 && !was_rejected && hnew < h) {
                             double hpred = h_use * ratio_plain;
                             hnew = hpred > h ? fmin(hpred, fac_max * h) : h;
+                        } else if (reuse && h_use == h && ratio >= 1.0 && ratio <= h_hold) {
+                            hnew = h; /* keep h, and with it the factors of W */
                         }
                         h = fmin(hnew, hmax);
                     }
@@ -739,6 +795,11 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
         /* ---- reject: same (t, x), so f0 and J stay valid ---- */
         s->nrejected++;
         s->last_rejected = 1;
+        if (reuse && !jac_fresh) {
+            /* the kept J may be to blame: the same step again with a fresh one */
+            s->jac_kept = 0;
+            continue;
+        }
         h = h_use * ratio;
         if (h < hmin) {
             *tp = t;

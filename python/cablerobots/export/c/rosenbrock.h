@@ -56,9 +56,9 @@ typedef int (*rb_jac_fn)(void *ctx, double t, const double *x, double *J, double
  * forms and factors W = I*hgamma_inv - J with J = df/dx(t, x), where hgamma_inv =
  * 1/(h*gamma).  jac_ok = 0: evaluate J afresh at (t, x) and write dfdt = df/dt(t, x)
  * (length n, zeroed before the call; it counts as a Jacobian evaluation, njev).  jac_ok = 1:
- * (t, x) are those of the previous call (a rejected step is retried with another h), so
- * the callback may reuse its J; dfdt must be left alone.  Every call counts as one
- * factorisation (nlu).  Return 0 on success, > 0 when W is singular (the step is retried
+ * reuse the J of its last jac_ok = 0 call (the same (t, x) after a rejected step; with
+ * jac_reuse an earlier point); dfdt must be left alone.  Every call counts as one
+ * factorisation (nlu); with jac_reuse there is no call while the factors are kept.  Return 0 on success, > 0 when W is singular (the step is retried
  * with a smaller h; RB_SINGULAR when h underflows), < 0 when the Jacobian evaluation
  * failed (RB_JAC_FAILED; so does a non-finite dfdt).
  *   lsolve(ctx, b)
@@ -99,11 +99,28 @@ typedef struct rb_solver {
     double h_last;        /* size of the last accepted step */
     double err_last;      /* weighted RMS error estimate of the last accepted step */
 
+    /* ---- Jacobian and LU reuse (opt-in; 0 = plain RODAS4: fresh J and LU at every step) ----
+     * jac_reuse > 0: J is kept for up to jac_reuse accepted steps, also across rb_advance
+     * calls, and the factors of W while h stays the same; df/dt is renewed at every step by
+     * a forward difference in t (one more f evaluation).  A step size
+     * proposal within [1, h_hold] times the current h keeps h, and the steps to tend are cut
+     * into equal pieces, so that the factors can be reused.  A step rejected with a kept J
+     * is retried with the same h and a fresh J.  Why this is safe: RODAS4 with a lagged J is
+     * a W-method of order 1 in the lag, and its embedded formula has a 13x larger W-defect
+     * (sum b_i gamma_i: 0.435 against 0.032 of the solution), so the error estimate
+     * over-reports the error of the lag and the error control stays conservative. */
+    int jac_reuse;        /* 0 (default): off; > 0: maximum age of J in accepted steps */
+    double h_hold;        /* 1.2 */
+
     /* ---- internal state: do not touch ---- */
     double h_acc;         /* previous accepted step (Gustafsson predictive controller) */
     double err_acc;       /* its error (>= 1e-2) */
     int have_acc;         /* h_acc/err_acc valid */
     int last_rejected;    /* previous step attempt was rejected */
+    int jac_kept;         /* J and dfdt (or the linear solver's J) are valid, perhaps lagged */
+    long jac_age;         /* accepted steps since J was evaluated */
+    int lu_kept;          /* the factors of W belong to the kept J and to h = lu_h */
+    double lu_h;
 
     /* ---- work arrays, allocated by rb_create ---- */
     double *atol_default; /* n, filled with 1e-8 */
@@ -125,7 +142,9 @@ typedef struct rb_solver {
 
 rb_solver *rb_create(int n);     /* NULL on allocation failure or n < 0 */
 void rb_free(rb_solver *s);
-void rb_reset(rb_solver *s);     /* forget the step size (after a discontinuity) */
+void rb_reset(rb_solver *s);     /* forget the step size and J (after a discontinuity) */
+/* Forget the kept J and LU only (jac_reuse), e.g. after the state was set from elsewhere. */
+void rb_forget_jacobian(rb_solver *s);
 
 /* Integrate x from *t to tend (tend > *t), landing exactly on tend.
  * On return *t is the time reached and x the state there (on failure: the

@@ -1,0 +1,67 @@
+"""The Co-Simulation solver's counters through the FMU (cablerobots_solver_statistics, the
+CABLEROBOTS_SOLVER_STATS file) and its optional Jacobian reuse (cablerobots_solver_reuse)."""
+
+from __future__ import annotations
+
+import ctypes
+import json
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+from cablerobots.fmu import simulate
+
+
+def _run(fmu, jac_reuse: int | None, stop: float = 2.0, dt: float = 0.01):
+    """doStep loop on a fresh instance; returns the final states' outputs and the counters."""
+    md = read_model_description(str(fmu))
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu)),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="stats")
+    dll = slave.dll
+    dll.cablerobots_solver_statistics.argtypes = [ctypes.c_void_p, ctypes.c_void_p]
+    dll.cablerobots_solver_reuse.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_double]
+    slave.instantiate()
+    if jac_reuse is not None:
+        assert dll.cablerobots_solver_reuse(slave.component, jac_reuse, 0.0) == 0
+    slave.setupExperiment(tolerance=1e-8, startTime=0.0)
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+    vrs = [v.valueReference for v in md.modelVariables if v.name in ("x", "y[1]", "y[2]")]
+    for k in range(int(round(stop / dt))):
+        slave.doStep(k * dt, dt)
+    values = np.array(slave.getReal(vrs))
+    counters = (ctypes.c_long * 7)()
+    assert dll.cablerobots_solver_statistics(slave.component, counters) == 7
+    slave.terminate()
+    slave.freeInstance()
+    return values, list(counters)
+
+
+def test_counters_of_the_plain_method(models):
+    _, (steps, accepted, rejected, rhs, jacobians, lus, fallbacks) = _run(models.fmu("StiffLinear"), None)
+    assert steps == accepted + rejected and accepted >= 200  # at least one step per doStep
+    assert jacobians == accepted and lus == steps  # fresh J and LU every step: reuse is off
+    assert rhs >= 6 * accepted and fallbacks == 0
+
+
+def test_jacobian_reuse_through_the_fmu(models):
+    # a linear model: its Jacobian is constant, so a kept one is exact and is kept for up to
+    # 50 steps, across doStep calls; the answer is the plain method's to the tolerance
+    fmu = models.fmu("StiffLinear")
+    plain, plain_counts = _run(fmu, 0)
+    kept, counts = _run(fmu, 50)
+    np.testing.assert_allclose(kept, plain, rtol=1e-6)
+    exact = np.cos(2.0) + 2.0 * np.exp(-1e4 * 2.0)
+    assert abs(kept[0] - exact) < 1e-6
+    assert counts[4] <= counts[1] / 40 + 1 < plain_counts[4]  # Jacobians
+    assert counts[5] < plain_counts[5]  # factorisations
+
+
+def test_statistics_file(models, tmp_path, monkeypatch):
+    stats = tmp_path / "stats.jsonl"
+    monkeypatch.setenv("CABLEROBOTS_SOLVER_STATS", str(stats))
+    simulate(models.fmu("StiffLinear"), "cs", stop_time=1.0, output_interval=0.1, relative_tolerance=1e-8)
+    line = json.loads(stats.read_text().strip().splitlines()[-1])
+    assert line["time"] == 1.0 and line["steps"] == line["accepted"] + line["rejected"]
+    assert line["jacobians"] == line["accepted"] and line["jac_reuse"] == 0
