@@ -239,11 +239,23 @@ def generate(model: OdeModel, model_identifier: str, experiment: Experiment, dir
     header = directory / "model_funcs.h"
     header.write_text(header.read_text() + '#include "model_jac.h"\n')
     variables = ordered_variables(model)
-    (directory / "model_data.h").write_text(_model_data(model, variables, model_identifier, guid, coloring, lu))
+    flops = {f.name(): arithmetic_operations(f) for f in functions if f.name() in ("cr_rhs", "cr_jac")}
+    data, guard, rest = _model_data(model, variables, model_identifier, guid, coloring, lu).rpartition("#endif")
+    data += f"#define CR_RHS_FLOPS {flops['cr_rhs']}\n#define CR_JAC_FLOPS {flops['cr_jac']}\n"
+    (directory / "model_data.h").write_text(data + guard + rest)
     description = directory / "modelDescription.xml"
     description.write_text(_model_description(model, variables, model_identifier, guid, experiment, fmi_type))
     return GeneratedSources(directory, model_identifier, guid, c_files, description,
                             sum(c.stat().st_size for c in c_files))
+
+
+def arithmetic_operations(f: ca.Function) -> int:
+    """Floating-point operations of one call of an SX function (inputs, outputs, constants
+    and copies not counted); -1 for other functions."""
+    if not f.is_a("SXFunction"):
+        return -1
+    skip = {ca.OP_INPUT, ca.OP_OUTPUT, ca.OP_CONST, ca.OP_ASSIGN, ca.OP_PARAMETER}
+    return sum(1 for k in range(f.n_instructions()) if f.instruction_id(k) not in skip)
 
 
 def _c_double(value: float | None) -> str:

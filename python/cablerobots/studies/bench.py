@@ -2,58 +2,142 @@
 
 Every case runs in a fresh Python process (so its peak resident memory is its own) and is
 repeated; the table reports the median wall time, the peak RSS and the ratios within each
-group (Model Exchange with fmpy's CVode against the FMU's own Co-Simulation solver, and the
-stages of an export).
+group. ``bench.json`` also carries the headline numbers at its top level (real-time factors of
+CABLAR in CS, ME and the 1 kHz closed loop, the build time by stage, the speed-up over the
+numpy/scipy model of :mod:`cablerobots.robot.cablar_reference`, the cost against nElm, the
+model's floating-point work and the CS solver's counters). ``--quick`` shortens the horizons
+and the nElm sweep so that the whole run stays under two minutes once the FMUs exist.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import platform
 import resource
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-# name -> (group, description)
+# name -> (group, description); sag_nelm_<n> cases are made by _sweep
 CASES = {
-    "export_sag": ("export", "export SagTest (builtin backend, forced rebuild)"),
-    "export_cablar": ("export", "export Robots.CABLAR, 253 states (forced rebuild)"),
+    "export_sag": ("export", "export SagTest (builtin backend, forced rebuild, cold object cache)"),
+    "export_cablar": ("export", "export Robots.CABLAR, 253 states (forced rebuild, cold object cache)"),
     "sag_me": ("sag test, 10 s", "SagTest, Model Exchange (fmpy CVode)"),
     "sag_cs": ("sag test, 10 s", "SagTest, Co-Simulation (FMU Rosenbrock)"),
     "hold_me": ("CABLAR hold, 2 s", "CABLARHold, Model Exchange (fmpy CVode)"),
     "hold_cs": ("CABLAR hold, 2 s", "CABLARHold, Co-Simulation (FMU Rosenbrock)"),
-    "cosim_1khz": ("CABLAR closed loop, 1 s", "CABLAR 1 kHz closed loop through FMU2Slave"),
+    "cablar_cs": ("CABLAR Table 4", "CABLAR Table 4, CS, paper stiffness rule"),
+    "cablar_cs_series": ("CABLAR Table 4", "CABLAR Table 4, CS, series stiffness rule"),
+    "cablar_me": ("CABLAR Table 4", "CABLAR Table 4, ME through fmpy's CVode"),
+    "cosim_1khz": ("CABLAR closed loop", "CABLAR 1 kHz closed loop through FMU2Slave"),
+    "scipy_reference": ("CABLAR Table 4", "numpy CABLAR model, scipy BDF (sparse), against the FMU in CS"),
 }
+SETTINGS = {
+    "full": {"cs_horizon_s": 70.0, "me_horizon_s": 10.0, "scipy_horizon_s": 10.0,
+             "nelm": [1, 2, 5, 10, 20, 50], "sag_accuracy": True},
+    "quick": {"cs_horizon_s": 5.0, "me_horizon_s": 0.5, "scipy_horizon_s": 0.5,
+              "nelm": [2, 5, 10], "sag_accuracy": False},
+}
+QUICK_CASES = ["export_sag", "cablar_cs", "cablar_me", "cosim_1khz", "scipy_reference"]
+SAG_LENGTH_M = 5.0  # the SagTest cable of the nElm sweep (a Table 6 length)
 
 
-def _case(name: str, fmu_dir: Path, work: Path) -> dict:
+def _cablar_inputs(fmu: Path, rule: str):
+    from .cablar import FEEDFORWARD_RATE_HZ, feedforward, load_trajectory
+
+    trajectory = load_trajectory(None)
+    t = np.linspace(0.0, trajectory.total_duration_s,
+                    int(round(trajectory.total_duration_s * FEEDFORWARD_RATE_HZ)) + 1)
+    return trajectory, feedforward(fmu, trajectory, t, 5, rule)
+
+
+def _solver_counters(path: Path) -> dict:
+    lines = path.read_text().strip().splitlines() if path.is_file() else []
+    return json.loads(lines[-1]) if lines else {}
+
+
+def _model_info(fmu: Path) -> dict:
+    """cablerobots_model_info of the FMU's binary (sizes and flops)."""
+    import ctypes
+
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    md = read_model_description(str(fmu))
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu)), modelIdentifier=md.coSimulation.modelIdentifier)
+    values = (ctypes.c_long * 5)()
+    if slave.dll.cablerobots_model_info(values) != 5:
+        return {}
+    return dict(zip(("states", "flops_per_rhs", "flops_per_jacobian", "jacobian_nonzeros", "lu_nonzeros"),
+                    (int(v) for v in values)))
+
+
+def _case(name: str, fmu_dir: Path, work: Path, options: dict | None = None) -> dict:
     """Runs one case in this process; returns its measurements."""
-    from ..export import export_fmu_report
+    from ..export import ensure_fmu, export_fmu_report
     from ..fmu import simulate
     from ..library import default_library
     from .cablar import cablar_fmu
 
+    options = options or SETTINGS["full"]
     library = default_library()
-    started = time.perf_counter()
+    stats = Path(tempfile.mkdtemp(prefix="cablerobots-bench-")) / "solver.jsonl"
+    os.environ["CABLEROBOTS_SOLVER_STATS"] = str(stats)
     extra: dict = {}
+    started = time.perf_counter()
     if name.startswith("export_"):
         model = "CableRobots.Examples.SagTest" if name == "export_sag" else "CableRobots.Robots.CABLAR"
+        os.environ["CABLEROBOTS_OBJECT_CACHE"] = str(stats.parent / "objects")  # cold: every object compiled
+        started = time.perf_counter()
         report = export_fmu_report(library, model, work, backend="builtin")
         extra = {f"stage_{k.split(' ')[0]}_s": v for k, v in report.timings.items()}
-        extra["c_bytes"] = report.c_bytes
-    elif name.startswith(("sag_", "hold_")):
-        from ..export import ensure_fmu
-
+        extra.update(c_bytes=report.c_bytes, model=model)
+    elif name.startswith(("sag_", "hold_")) and not name.startswith("sag_nelm_"):
         model = "CableRobots.Examples.SagTest" if name.startswith("sag") else "CableRobots.Examples.CABLARHold"
         fmu = ensure_fmu(library, model, fmu_dir)
         started = time.perf_counter()
         simulate(fmu, name.split("_")[1], relative_tolerance=1e-6)
+    elif name.startswith("sag_nelm_"):
+        from .sag import default_parameters, sag_curve, sag_fmu, simulate_sag
+
+        nelm = int(name.rsplit("_", 1)[1])
+        fmu = sag_fmu(nelm, fmu_dir)
+        parameters = default_parameters(fmu)
+        started = time.perf_counter()
+        sag = simulate_sag(fmu, SAG_LENGTH_M, parameters)
+        extra.update(nelm=nelm, simulated_s=10.0, sag_mm=sag * 1e3, **_model_info(fmu))
+        if options.get("sag_accuracy"):
+            from ..tables import sag_table
+
+            wall = time.perf_counter() - started
+            table = sag_table()
+            t0 = time.perf_counter()
+            curve = sag_curve(fmu, table["length_m"].to_numpy(), parameters)
+            error = curve - table["experiment_mm"].to_numpy()
+            extra.update(sag_table6_rms_error_mm=float(np.sqrt(np.mean(error ** 2))),
+                         sag_table6_wall_s=time.perf_counter() - t0)
+            return {"wall_s": wall, "peak_rss_mb": _rss_mb(), **extra}
+    elif name in ("cablar_cs", "cablar_cs_series", "cablar_me"):
+        from .cablar import run_open_loop
+
+        rule = "series" if name.endswith("series") else "paper"
+        mode = "me" if name == "cablar_me" else "cs"
+        horizon = options["me_horizon_s" if mode == "me" else "cs_horizon_s"]
+        fmu = cablar_fmu(rule=rule, fmu_dir=fmu_dir)
+        trajectory, commands = _cablar_inputs(fmu, rule)
+        started = time.perf_counter()
+        run_open_loop(fmu, trajectory, commands, mode, progress=False, stop_time=horizon)
+        extra.update(simulated_s=horizon, **_solver_counters(stats))
+        if name == "cablar_cs":
+            extra.update(_model_info(fmu))
     elif name == "cosim_1khz":
         from ..robot.trajectory import Trajectory, Waypoint
         from .cablar import feedforward, run_cosim
@@ -66,15 +150,47 @@ def _case(name: str, fmu_dir: Path, work: Path) -> dict:
         started = time.perf_counter()
         run_cosim(fmu, trajectory, commands, progress=False)
         extra["simulated_s"] = trajectory.total_duration_s
+    elif name == "scipy_reference":
+        extra = _scipy_reference(cablar_fmu(fmu_dir=fmu_dir), options["scipy_horizon_s"])
+        return {"wall_s": extra.pop("scipy_wall_s"), "peak_rss_mb": _rss_mb(), **extra}
     else:
         raise ValueError(name)
     wall = time.perf_counter() - started
-    return {"wall_s": wall, "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, **extra}
+    return {"wall_s": wall, "peak_rss_mb": _rss_mb(), **extra}
 
 
-def _in_subprocess(name: str, fmu_dir: Path, work: Path) -> dict:
+def _rss_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def _scipy_reference(fmu: Path, horizon: float) -> dict:
+    """The numpy/scipy CABLAR model and the FMU (CS) over the same horizon, same tolerance."""
+    from ..robot import cablar_reference as ref
+    from .cablar import _start_values, run_open_loop
+
+    trajectory, commands = _cablar_inputs(fmu, "paper")
+    t0 = time.perf_counter()
+    result = run_open_loop(fmu, trajectory, commands, "cs", progress=False, stop_time=horizon)
+    fmu_wall = time.perf_counter() - t0
+    start = _start_values(trajectory)
+    rates = np.gradient(commands.commanded_lengths_m, commands.time_s, axis=0)
+    model = ref.CablarReference(
+        ref.CablarParameters(), np.array([start[f"rB_0[{i}]"] for i in (1, 2, 3)]),
+        np.array([start[f"rpy_0[{i}]"] for i in (1, 2, 3)]),
+        ref.piecewise_linear_inputs(commands.time_s, commands.commanded_lengths_m, rates))
+    t0 = time.perf_counter()
+    outputs, solution = ref.simulate(model, result["time"].to_numpy(), rtol=1e-6, atol=1e-9)
+    scipy_wall = time.perf_counter() - t0
+    deviation = ref.deviation(outputs, result)
+    return {"scipy_wall_s": scipy_wall, "fmu_cs_wall_s": fmu_wall, "simulated_s": horizon,
+            "scipy_rhs_evaluations": int(solution.nfev), "speedup_vs_scipy": scipy_wall / fmu_wall,
+            **{f"deviation_{k}": v for k, v in deviation.items()}}
+
+
+def _in_subprocess(name: str, fmu_dir: Path, work: Path, options: dict) -> dict:
     code = ("import json, sys; from pathlib import Path; from cablerobots.studies.bench import _case; "
-            f"print(json.dumps(_case({name!r}, Path({str(fmu_dir)!r}), Path({str(work)!r}))))")
+            f"print(json.dumps(_case({name!r}, Path({str(fmu_dir)!r}), Path({str(work)!r}), "
+            f"json.loads({json.dumps(options)!r}))))")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     if done.returncode != 0:
         lines = [ln for ln in done.stderr.strip().splitlines() if ln.strip()]
@@ -82,20 +198,82 @@ def _in_subprocess(name: str, fmu_dir: Path, work: Path) -> dict:
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
+def _describe(name: str) -> tuple[str, str]:
+    if name.startswith("sag_nelm_"):
+        return "sag test against nElm", f"SagTest, nElm = {name.rsplit('_', 1)[1]}, CS, 10 s at L = {SAG_LENGTH_M} m"
+    return CASES[name]
+
+
+def _scaling_exponent(table: pd.DataFrame) -> float | None:
+    """Slope of log(wall time per simulated second) against log(nElm) over the sag sweep."""
+    rows = table[table["case"].str.startswith("sag_nelm_")]
+    if len(rows) < 2:
+        return None
+    return float(np.polyfit(np.log(rows["nelm"].astype(float)),
+                            np.log(rows["median_wall_s"] / rows["simulated_s"]), 1)[0])
+
+
+def summary(table: pd.DataFrame, quick: bool) -> dict:
+    """The top-level keys of bench.json (None where the case was not run)."""
+    by = {row["case"]: row for row in table.to_dict("records")}
+
+    def rtf(case: str) -> float | None:
+        row = by.get(case)
+        return None if row is None else float(row["simulated_s"] / row["median_wall_s"])
+
+    export = by.get("export_cablar") or by.get("export_sag")
+    build = None
+    if export is not None:
+        build = {"model": export["model"], "front_end_s": export["stage_flatten_s"],
+                 "code_generation_s": export["stage_translate_s"] + export["stage_generate_s"],
+                 "compilation_s": export["stage_compile_s"], "total_s": export["median_wall_s"]}
+    cs = by.get("cablar_cs", {})
+    scipy_row = by.get("scipy_reference")
+    flops = cs.get("flops_per_rhs")
+    return {
+        "real_time_factor_cs": rtf("cablar_cs"),
+        "real_time_factor_cs_series": rtf("cablar_cs_series"),
+        "real_time_factor_me": rtf("cablar_me"),
+        "real_time_factor_cosim_1khz": rtf("cosim_1khz"),
+        "build_time_s": build,
+        "speedup_vs_scipy": None if scipy_row is None else float(scipy_row["speedup_vs_scipy"]),
+        "scaling_exponent": _scaling_exponent(table),
+        "flops_per_rhs": None if flops is None or pd.isna(flops) else int(flops),
+        "solver_steps": _int_or_none(cs.get("steps")),
+        "jacobians": _int_or_none(cs.get("jacobians")),
+        "lu_factorisations": _int_or_none(cs.get("lu_factorisations")),
+        "horizons_s": {case: float(by[case]["simulated_s"]) for case in by if "simulated_s" in by[case]
+                       and not pd.isna(by[case]["simulated_s"])},
+        "quick": quick,
+        "machine": {"cpus": os.cpu_count(), "load_average_1min": os.getloadavg()[0],
+                    "python": platform.python_version(), "processor": platform.processor() or platform.machine()},
+    }
+
+
+def _int_or_none(value) -> int | None:
+    return None if value is None or pd.isna(value) else int(value)
+
+
 def run(out: Path | str = "results/bench", fmu_dir: Path | str = "fmus", repeat: int = 3,
-        cases: list[str] | None = None) -> pd.DataFrame:
+        cases: list[str] | None = None, quick: bool = False) -> tuple[pd.DataFrame, dict]:
     from ..output import save_figure, write_csv, write_json
 
     out, fmu_dir = Path(out), Path(fmu_dir)
     work = out / "work"
+    options = SETTINGS["quick" if quick else "full"]
+    if cases is None:
+        names = QUICK_CASES if quick else [c for c in CASES if c not in ("sag_me", "sag_cs", "hold_me", "hold_cs")]
+        if not quick:
+            names.remove("export_sag")
+        cases = names + [f"sag_nelm_{n}" for n in options["nelm"]]
     rows = []
-    for name in cases or list(CASES):
-        group, description = CASES[name]
-        times = (1 if name.startswith("export_") else repeat)
+    for name in cases:
+        group, description = _describe(name)
+        times = 1 if name.startswith("export_") or name == "scipy_reference" else repeat
         measured = []
         for k in range(times):
             print(f"{name} ({k + 1}/{times})", file=sys.stderr, flush=True)
-            measured.append(_in_subprocess(name, fmu_dir, work))
+            measured.append(_in_subprocess(name, fmu_dir, work, options))
         walls = [m["wall_s"] for m in measured]
         row = {"case": name, "group": group, "description": description, "repeats": times,
                "median_wall_s": statistics.median(walls), "min_wall_s": min(walls),
@@ -107,38 +285,67 @@ def run(out: Path | str = "results/bench", fmu_dir: Path | str = "fmus", repeat:
     table["ratio_to_fastest_in_group"] = table["median_wall_s"] / fastest
     if "simulated_s" in table:
         table["real_time_factor"] = table["simulated_s"] / table["median_wall_s"]
+    headline = summary(table, quick)
     write_csv(table, out / "bench.csv")
-    write_json({"cases": table.to_dict("records")}, out / "bench.json")
+    write_json({**headline, "cases": table.to_dict("records")}, out / "bench.json")
+    save_figure(_figure(table), out / "bench.png")
+    return table, headline
 
+
+def _figure(table: pd.DataFrame):
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(8, 0.5 * len(table) + 1.5))
+    sweep = table[table["case"].str.startswith("sag_nelm_")]
+    fig, axes = plt.subplots(1, 2 if len(sweep) else 1, figsize=(13 if len(sweep) else 8, 0.5 * len(table) + 2),
+                             squeeze=False)
+    ax = axes[0, 0]
     ax.barh(table["case"], table["median_wall_s"], color="tab:blue")
-    for y, (wall, ratio) in enumerate(zip(table["median_wall_s"], table["ratio_to_fastest_in_group"])):
-        ax.text(wall, y, f" {wall:.2f} s (x{ratio:.1f})", va="center", fontsize=8)
+    for y, row in enumerate(table.to_dict("records")):
+        label = f" {row['median_wall_s']:.2f} s (x{row['ratio_to_fastest_in_group']:.1f})"
+        if not pd.isna(row.get("real_time_factor", np.nan)):
+            label += f", {row['real_time_factor']:.1f}x real time"
+        ax.text(row["median_wall_s"], y, label, va="center", fontsize=8)
     ax.set_xscale("log")
     ax.invert_yaxis()
     ax.set_xlabel("median wall time (s), ratio to the fastest of its group")
-    save_figure(fig, out / "bench.png")
-    return table
+    if len(sweep):
+        ax = axes[0, 1]
+        per_second = sweep["median_wall_s"] / sweep["simulated_s"]
+        ax.loglog(sweep["nelm"], per_second, "o-", label="SagTest CS")
+        n = sweep["nelm"].to_numpy(float)
+        ax.loglog(n, per_second.iloc[0] * (n / n[0]) ** 1.2, "k--", lw=0.8, label="nElm^1.2 (target bound)")
+        ax.set_xlabel("nElm")
+        ax.set_ylabel("wall time per simulated second (s)")
+        ax.legend()
+    fig.tight_layout()
+    return fig
+
+
+def format_table(table: pd.DataFrame, headline: dict) -> str:
+    columns = [c for c in ("case", "group", "median_wall_s", "real_time_factor", "ratio_to_fastest_in_group",
+                           "peak_rss_mb") if c in table]
+    with pd.option_context("display.width", 160, "display.max_columns", 12):
+        text = table[columns].to_string(index=False, float_format=lambda v: f"{v:.3g}")
+    keys = {k: v for k, v in headline.items() if k not in ("horizons_s", "machine")}
+    return text + "\n" + "\n".join(f"{k}: {v if not isinstance(v, float) else f'{v:.3g}'}" for k, v in keys.items())
 
 
 def _command(args: argparse.Namespace) -> int:
-    table = run(args.out, args.fmus, args.repeat, args.case)
-    with pd.option_context("display.width", 160, "display.max_columns", 12):
-        print(table[["case", "group", "median_wall_s", "ratio_to_fastest_in_group", "peak_rss_mb"]]
-              .to_string(index=False, float_format=lambda v: f"{v:.3g}"))
+    table, headline = run(args.out, args.fmus, args.repeat, args.case, args.quick)
+    print(format_table(table, headline))
     print(f"wrote {Path(args.out) / 'bench.csv'}, bench.json, bench.png")
     return 0
 
 
 def add_command(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("bench", help="benchmarks: export stages, ME vs CS, the 1 kHz closed loop")
+    p = sub.add_parser("bench", help="benchmarks: CABLAR real-time factors, build time, nElm scaling, scipy")
     p.add_argument("--out", default="results/bench")
     p.add_argument("--fmus", default="fmus")
     p.add_argument("--repeat", type=int, default=3)
-    p.add_argument("--case", action="append", choices=list(CASES), help="only this case (repeatable)")
+    p.add_argument("--quick", action="store_true", help="short horizons and a small nElm sweep (CI)")
+    p.add_argument("--case", action="append", choices=list(CASES) + [f"sag_nelm_{n}" for n in (1, 2, 5, 10, 20, 50)],
+                   help="only this case (repeatable)")
     p.set_defaults(func=_command)

@@ -103,19 +103,22 @@ def _progress_bar(total_s: float, label: str):
     return bar, update
 
 
-def run_open_loop(fmu: Path, trajectory: Trajectory, commands, mode: str, progress: bool = True) -> pd.DataFrame:
-    """ME or CS with the feed-forward commands as the input signal."""
+def run_open_loop(fmu: Path, trajectory: Trajectory, commands, mode: str, progress: bool = True,
+                  stop_time: float | None = None, relative_tolerance: float = 1e-6) -> pd.DataFrame:
+    """ME or CS with the feed-forward commands as the input signal (to ``stop_time``, by default
+    the end of the trajectory)."""
     from ..fmu import input_signal, simulate
 
     rates = np.gradient(commands.commanded_lengths_m, commands.time_s, axis=0)
     columns = {f"lCmd[{i + 1}]": commands.commanded_lengths_m[:, i] for i in range(N_CABLES)}
     columns.update({f"lCmdRate[{i + 1}]": rates[:, i] for i in range(N_CABLES)})
     signal = input_signal(commands.time_s, columns)
-    bar, update = _progress_bar(trajectory.total_duration_s, f"CABLAR {mode}") if progress else (None, None)
+    stop = trajectory.total_duration_s if stop_time is None else stop_time
+    bar, update = _progress_bar(stop, f"CABLAR {mode}") if progress else (None, None)
     try:
-        return simulate(fmu, mode, stop_time=trajectory.total_duration_s, start_values=_start_values(trajectory),
+        return simulate(fmu, mode, stop_time=stop, start_values=_start_values(trajectory),
                         inputs=signal, outputs=_output_names(), output_interval=OUTPUT_INTERVAL_S,
-                        relative_tolerance=1e-6, progress=update)
+                        relative_tolerance=relative_tolerance, progress=update)
     finally:
         if bar is not None:
             bar.close()

@@ -44,6 +44,10 @@
 #ifndef CR_JAC_REUSE
 #define CR_JAC_REUSE 0
 #endif
+#ifndef CR_RHS_FLOPS /* operation counts of cr_rhs and cr_jac (model_data.h; -1: not counted) */
+#define CR_RHS_FLOPS -1
+#define CR_JAC_FLOPS -1
+#endif
 
 #define OFF_X 0
 #define OFF_XD (OFF_X + NX)
@@ -869,6 +873,23 @@ FMI2_Export int cablerobots_solver_statistics(fmi2Component c, long out[7]) {
     out[6] = 0;
 #endif
     return 7;
+}
+
+/* Sizes and costs of the model, for benchmarks: out[0..4] = states, floating-point operations
+ * of one right-hand side and of one Jacobian (-1: not counted), nonzeros of the Jacobian and
+ * of the sparse LU factors (0: dense LU).  Returns the number of values written (5). */
+FMI2_Export int cablerobots_model_info(long out[5]) {
+    if (!out) return 0;
+    out[0] = NX;
+    out[1] = CR_RHS_FLOPS;
+    out[2] = CR_JAC_FLOPS;
+    out[3] = JAC_NNZ;
+#if USE_SPARSE_LU
+    out[4] = LU_NNZ;
+#else
+    out[4] = 0;
+#endif
+    return 5;
 }
 
 /* With CABLEROBOTS_SOLVER_STATS=<file> in the environment, fmi2FreeInstance appends the

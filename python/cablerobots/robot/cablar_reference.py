@@ -1,0 +1,226 @@
+"""An independent numpy/scipy model of the CABLAR robot, for checks and benchmarks.
+
+Written from the Modelica equations of ``modelica/CableRobots`` (Robots.CABLAR,
+Cables.ExtensibleCable / IntermediateCable / ElementaryCable, Components.AxialSpringDamper /
+BendingSpringDamper / PointMass, Platforms.RigidPlatform), not from the generated code: the
+same physics, vectorised over the 8 cables and their nElm masses, integrated with scipy's
+``solve_ivp`` (BDF with the Jacobian's sparsity pattern). ``cablerobots bench`` measures the
+FMU against it (``speedup_vs_scipy``) and tests/test_cablar_reference.py compares the two.
+
+State vector (this module's own order): the positions of all cable masses (cable, mass, xyz),
+their velocities, then the platform position r, velocity v, quaternion q (w, x, y, z) and
+angular velocity w (platform frame).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.sparse import csr_matrix
+
+from .. import tables
+
+GRAVITY = np.array([0.0, 0.0, -9.81])
+F_SMOOTH = 1e-3  # AxialSpringDamper.fSmooth, N
+L_EPS = 1e-9  # AxialSpringDamper/BendingSpringDamper.lEps, m
+K_NORM = 10.0  # RigidPlatform.kNorm, 1/s
+
+
+@dataclass(frozen=True)
+class CablarParameters:
+    """The parameters of Robots.CABLAR (its defaults)."""
+
+    n_elm: int = 5
+    stiffness_rule: str = "paper"  # "paper" (eq. 8) or "series"
+    m_spec: float = 0.012
+    diam: float = 0.005
+    youngs_modulus: float = 125e9
+    d_axial: float = 10.0
+    c_rot: float = 1.4652
+    d_rot: float = 0.01
+    m_platform: float = 15.0
+    inertia: np.ndarray = field(default_factory=lambda: np.diag([1.302, 0.371, 1.121]))
+    pulleys: np.ndarray = field(default_factory=tables.pulley_points)
+    points: np.ndarray = field(default_factory=tables.platform_points)
+
+
+def _rotation(q: np.ndarray) -> np.ndarray:
+    """R(q/|q|), platform to world, as in RigidPlatform."""
+    w, x, y, z = q / np.sqrt(q @ q)
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def _rotation_from_rpy_deg(rpy_deg: np.ndarray) -> np.ndarray:
+    r, p, y = np.radians(rpy_deg)
+    rz = np.array([[np.cos(y), -np.sin(y), 0], [np.sin(y), np.cos(y), 0], [0, 0, 1]])
+    ry = np.array([[np.cos(p), 0, np.sin(p)], [0, 1, 0], [-np.sin(p), 0, np.cos(p)]])
+    rx = np.array([[1, 0, 0], [0, np.cos(r), -np.sin(r)], [0, np.sin(r), np.cos(r)]])
+    return rz @ ry @ rx
+
+
+def _rpy_deg(rot: np.ndarray) -> np.ndarray:
+    return np.degrees([np.arctan2(rot[2, 1], rot[2, 2]),
+                       np.arctan2(-rot[2, 0], np.hypot(rot[2, 1], rot[2, 2])),
+                       np.arctan2(rot[1, 0], rot[0, 0])])
+
+
+def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.einsum("...k,...k->...", a, b)[..., None]
+
+
+class CablarReference:
+    """The CABLAR equations as ``f(t, y)`` for the commanded lengths ``l_cmd(t)`` and rates."""
+
+    def __init__(self, params: CablarParameters, rB_0: np.ndarray, rpy_0_deg: np.ndarray,
+                 inputs: Callable[[float], tuple[np.ndarray, np.ndarray]]):
+        self.p = params
+        self.inputs = inputs
+        n = params.n_elm
+        self.n_cables = len(params.pulleys)
+        r0 = _rotation_from_rpy_deg(np.asarray(rpy_0_deg, float))
+        attach0 = np.asarray(rB_0, float) + params.points @ r0.T
+        self.l0 = np.linalg.norm(params.pulleys - attach0, axis=1)  # CABLAR.l0
+        area = np.pi * params.diam ** 2 / 4
+        self.ea = params.youngs_modulus * area
+        # masses start on the straight line from the pulley to the attachment point
+        frac = np.arange(1, n + 1) / (n + 1)
+        x0 = params.pulleys[:, None, :] + frac[None, :, None] * (attach0 - params.pulleys)[:, None, :]
+        hr, hp, hy = np.radians(np.asarray(rpy_0_deg, float)) / 2
+        q0 = np.array([np.cos(hr) * np.cos(hp) * np.cos(hy) + np.sin(hr) * np.sin(hp) * np.sin(hy),
+                       np.sin(hr) * np.cos(hp) * np.cos(hy) - np.cos(hr) * np.sin(hp) * np.sin(hy),
+                       np.cos(hr) * np.sin(hp) * np.cos(hy) + np.sin(hr) * np.cos(hp) * np.sin(hy),
+                       np.cos(hr) * np.cos(hp) * np.sin(hy) - np.sin(hr) * np.sin(hp) * np.cos(hy)])
+        self.y0 = np.concatenate([x0.ravel(), np.zeros(x0.size), np.asarray(rB_0, float), np.zeros(3), q0,
+                                  np.zeros(3)])
+        self.inertia_inv = np.linalg.inv(params.inertia)
+
+    @property
+    def n_states(self) -> int:
+        return self.y0.size
+
+    def _split(self, y: np.ndarray):
+        m = self.n_cables * self.p.n_elm * 3
+        x = y[:m].reshape(self.n_cables, self.p.n_elm, 3)
+        v = y[m:2 * m].reshape(self.n_cables, self.p.n_elm, 3)
+        return x, v, y[2 * m:2 * m + 3], y[2 * m + 3:2 * m + 6], y[2 * m + 6:2 * m + 10], y[2 * m + 10:]
+
+    def _forces(self, t: float, y: np.ndarray):
+        """Node forces of every cable (pulley, masses, platform end) and the tensions."""
+        p, n = self.p, self.p.n_elm
+        x, v, r, vel, q, w = self._split(y)
+        l_cmd, l_rate = self.inputs(t)
+        rot = _rotation(q)
+        attach = r + p.points @ rot.T
+        v_attach = vel + np.cross(w, p.points) @ rot.T
+        nodes = np.concatenate([p.pulleys[:, None], x, attach[:, None]], axis=1)
+        node_v = np.concatenate([np.zeros((self.n_cables, 1, 3)), v, v_attach[:, None]], axis=1)
+        # ExtensibleCable: l = l0 + deltaCable = lCmd, k = E A / l, kElm by the stiffness rule
+        k_total = self.ea / l_cmd
+        c = (k_total * (n + 1) if p.stiffness_rule == "series" else k_total / (n + 1))[:, None]
+        l_rest = (l_cmd / (n + 1))[:, None]  # lRest0 + deltaCable/(nElm+1)
+        l_rest_rate = (l_rate / (n + 1))[:, None]
+        # AxialSpringDamper between consecutive nodes
+        seg = nodes[:, 1:] - nodes[:, :-1]
+        dv = node_v[:, 1:] - node_v[:, :-1]
+        length = np.sqrt(np.einsum("ijk,ijk->ij", seg, seg) + L_EPS ** 2)
+        e = seg / length[..., None]
+        stretch = length - l_rest
+        stretch_rate = np.einsum("ijk,ijk->ij", e, dv) - l_rest_rate
+        cs = c * stretch
+        root = np.sqrt(cs ** 2 + F_SMOOTH ** 2)
+        taut = 0.5 * (1 + cs / root)
+        f_total = 0.5 * (cs + root) + p.d_axial * stretch_rate * taut
+        tension = taut * 0.5 * (f_total + np.sqrt(f_total ** 2 + F_SMOOTH ** 2))
+        force = np.zeros_like(nodes)
+        force[:, :-1] += tension[..., None] * e
+        force[:, 1:] -= tension[..., None] * e
+        # BendingSpringDamper at masses 1 .. nElm-1 (none at the pulley exit, a pin at the platform)
+        if n >= 2:
+            e1, e2 = e[:, :n - 1], e[:, 1:n]
+            l1, l2 = length[:, :n - 1, None], length[:, 1:n, None]
+            dv1, dv2 = dv[:, :n - 1], dv[:, 1:n]
+            e1dot = (dv1 - e1 * _dot(e1, dv1)) / l1
+            e2dot = (dv2 - e2 * _dot(e2, dv2)) / l2
+            wb = e2dot - e1dot
+            g1 = -p.c_rot * (e2 - e1 * _dot(e1, e2)) / l1 - p.d_rot * (wb - e1 * _dot(e1, wb)) / l1
+            g2 = -p.c_rot * (e1 - e2 * _dot(e2, e1)) / l2 + p.d_rot * (wb - e2 * _dot(e2, wb)) / l2
+            force[:, :n - 1] += g1
+            force[:, 1:n] += g2 - g1
+            force[:, 2:n + 1] -= g2
+        return force, tension, rot, l_cmd
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        p, n = self.p, self.p.n_elm
+        x, v, r, vel, q, w = self._split(y)
+        force, _, rot, l_cmd = self._forces(t, y)
+        m_elm = (p.m_spec * l_cmd / n)[:, None, None]
+        acc = GRAVITY + force[:, 1:n + 1] / m_elm
+        f_platform = force[:, n + 1]  # the last springs' pull on the attachment points
+        moment = np.cross(p.points, f_platform @ rot).sum(axis=0)
+        dq = 0.5 * np.array([-q[1] * w[0] - q[2] * w[1] - q[3] * w[2],
+                             q[0] * w[0] + q[2] * w[2] - q[3] * w[1],
+                             q[0] * w[1] - q[1] * w[2] + q[3] * w[0],
+                             q[0] * w[2] + q[1] * w[1] - q[2] * w[0]]) + K_NORM * (1 - q @ q) * q
+        dw = self.inertia_inv @ (moment - np.cross(w, p.inertia @ w))
+        return np.concatenate([v.ravel(), acc.ravel(), vel, GRAVITY + f_platform.sum(axis=0) / p.m_platform,
+                               dq, dw])
+
+    def outputs(self, t: float, y: np.ndarray) -> dict[str, np.ndarray]:
+        """Platform position (m), roll-pitch-yaw (deg) and the tensions at the platform (N)."""
+        _, tension, rot, _ = self._forces(t, y)
+        _, _, r, _, _, _ = self._split(y)
+        return {"r": r.copy(), "rpy": _rpy_deg(rot), "T": tension[:, -1].copy()}
+
+    def sparsity(self) -> csr_matrix:
+        """Structural pattern of df/dy: the union of the nonzeros found by perturbing every
+        state at two generic points (the equations have no exact cancellations)."""
+        rng = np.random.default_rng(0)
+        pattern = np.zeros((self.n_states, self.n_states), dtype=bool)
+        for _ in range(2):
+            y = self.y0 + 1e-3 * rng.standard_normal(self.n_states)
+            f0 = self.rhs(0.0, y)
+            for j in range(self.n_states):
+                yj = y.copy()
+                yj[j] += 1e-6 * (1 + abs(y[j]))
+                pattern[:, j] |= self.rhs(0.0, yj) != f0
+        return csr_matrix(pattern)
+
+
+def piecewise_linear_inputs(time_s: np.ndarray, l_cmd: np.ndarray, l_rate: np.ndarray):
+    """``inputs(t)``: the commanded lengths and rates interpolated linearly between samples,
+    as the FMU sees them through its input derivatives."""
+    time_s = np.asarray(time_s, float)
+
+    def at(t: float) -> tuple[np.ndarray, np.ndarray]:
+        k = int(np.clip(np.searchsorted(time_s, t, side="right") - 1, 0, len(time_s) - 2))
+        a = (t - time_s[k]) / (time_s[k + 1] - time_s[k])
+        return (1 - a) * l_cmd[k] + a * l_cmd[k + 1], (1 - a) * l_rate[k] + a * l_rate[k + 1]
+
+    return at
+
+
+def simulate(model: CablarReference, t_out: np.ndarray, rtol: float = 1e-6, atol: float = 1e-9):
+    """BDF over ``t_out`` (first = start); returns the outputs at ``t_out`` and the scipy result."""
+    sol = solve_ivp(model.rhs, (float(t_out[0]), float(t_out[-1])), model.y0, method="BDF", t_eval=t_out,
+                    rtol=rtol, atol=atol, jac_sparsity=model.sparsity())
+    if not sol.success:
+        raise RuntimeError(f"scipy BDF failed: {sol.message}")
+    outs = [model.outputs(t, sol.y[:, k]) for k, t in enumerate(sol.t)]
+    return {key: np.array([o[key] for o in outs]) for key in outs[0]}, sol
+
+
+def deviation(outputs: dict[str, np.ndarray], fmu_result) -> dict[str, float]:
+    """Largest differences from an FMU result table (columns r[i], rpy[i], T[i]) at the same times:
+    platform position (mm), orientation (deg) and tension (N)."""
+    n = min(len(outputs["r"]), len(fmu_result))
+    r = fmu_result[[f"r[{i}]" for i in (1, 2, 3)]].to_numpy()[:n]
+    rpy = fmu_result[[f"rpy[{i}]" for i in (1, 2, 3)]].to_numpy()[:n]
+    tension = fmu_result[[f"T[{i}]" for i in range(1, outputs["T"].shape[1] + 1)]].to_numpy()[:n]
+    return {"position_mm": float(np.max(np.abs(outputs["r"][:n] - r))) * 1e3,
+            "orientation_deg": float(np.max(np.abs(outputs["rpy"][:n] - rpy))),
+            "tension_n": float(np.max(np.abs(outputs["T"][:n] - tension)))}
