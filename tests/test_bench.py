@@ -45,5 +45,6 @@ def test_bench_summary_keys_and_scaling_exponent():
     assert head["real_time_factor_me"] is None and head["real_time_factor_cs_series"] is None
     assert abs(head["scaling_exponent"] - 1.1) < 1e-9
     assert head["build_time_s"]["code_generation_s"] == 2.5 and head["build_time_s"]["compilation_s"] == 5.0
-    assert (head["solver_steps"], head["jacobians"], head["lu_factorisations"], head["flops_per_rhs"]) == (10, 9, 10, 1234)
+    counts = (head["solver_steps"], head["jacobians"], head["lu_factorisations"], head["flops_per_rhs"])
+    assert counts == (10, 9, 10, 1234)
     assert head["speedup_vs_scipy"] == 40.0

@@ -24,17 +24,20 @@ def cmd_export(args: argparse.Namespace) -> int:
 
 
 def cmd_fmus(args: argparse.Namespace) -> int:
-    from .export import ensure_fmu, export_fmu
+    from .export import ensure_fmus, export_fmu
     from .library import default_library, example_models
 
     library = Path(args.library) if args.library else default_library()
     models = args.model or example_models(library)
     if not models:
         raise CableRobotsError(f"no example models found in {library}")
-    for i, model in enumerate(models, 1):
-        _say(f"[{i}/{len(models)}] {model}")
-        build = export_fmu if args.force else ensure_fmu
-        print(build(library, model, args.out, backend=args.backend))
+    if args.force:
+        for i, model in enumerate(models, 1):
+            _say(f"[{i}/{len(models)}] {model}")
+            print(export_fmu(library, model, args.out, backend=args.backend))
+        return 0
+    ensure_fmus(library, [(model, {}) for model in models], args.out, backend=args.backend,
+                done=lambda model, fmu: print(fmu, flush=True))
     return 0
 
 

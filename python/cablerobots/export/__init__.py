@@ -176,4 +176,31 @@ def ensure_fmu(library: str | Path, model: str, out_dir: str | Path, backend: st
     return export_fmu(library, model, out_dir, backend, modifiers=modifiers, force=False, progress=progress)
 
 
-__all__ = ["export_fmu", "export_fmu_report", "ensure_fmu", "fmu_name", "model_identifier", "ExportReport", "BACKENDS"]
+def ensure_fmus(library: str | Path, requests: list[tuple[str, Mapping[str, Any] | None]], out_dir: str | Path,
+                backend: str = "auto", jobs: int = 2, done: Callable[[str, Path], None] | None = None) -> list[Path]:
+    """The FMUs of ``requests`` ((model, modifiers) pairs), each rebuilt only when missing or
+    stale, ``jobs`` at a time in worker processes (the front end of one overlaps the gcc of
+    another); ``done(model, fmu)`` is called as each one is ready. Paths in request order."""
+    if jobs <= 1 or len(requests) <= 1:
+        paths = []
+        for model, modifiers in requests:
+            paths.append(ensure_fmu(library, model, out_dir, backend, modifiers))
+            if done:
+                done(model, paths[-1])
+        return paths
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    with ProcessPoolExecutor(jobs) as pool:
+        futures = {pool.submit(ensure_fmu, library, model, out_dir, backend, modifiers): k
+                   for k, (model, modifiers) in enumerate(requests)}
+        paths: list[Path | None] = [None] * len(requests)
+        for future in as_completed(futures):
+            k = futures[future]
+            paths[k] = future.result()
+            if done:
+                done(requests[k][0], paths[k])
+    return paths
+
+
+__all__ = ["export_fmu", "ensure_fmus", "export_fmu_report", "ensure_fmu", "fmu_name", "model_identifier",
+           "ExportReport", "BACKENDS"]

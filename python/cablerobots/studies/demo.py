@@ -15,18 +15,21 @@ def _say(message: str) -> None:
 def run(out: Path, fmu_dir: Path, backend: str = "auto", rules: tuple[str, ...] = ("paper", "series"),
         mode: str = "cs") -> int:
     """Returns 0 when every check passed, 1 otherwise (the report is written either way)."""
-    from ..export import ensure_fmu
+    from ..export import ensure_fmus
     from ..library import default_library, example_models
     from . import cablar, sag
     from .report import write_report
 
     library = default_library()
     models = example_models(library)
-    fmus = []
-    for i, model in enumerate(models, 1):
-        _say(f"[{i}/{len(models)}] FMU {model}")
-        fmus.append(str(ensure_fmu(library, model, fmu_dir, backend=backend, progress=_say)))
-        print(f"built {fmus[-1]}")
+    # the examples and the CABLAR FMUs of the trajectory runs, two builds at a time, largest first
+    robots = [(cablar.CABLAR_MODEL, {"stiffnessRule": cablar.RULES[rule]} if rule != "paper" else {})
+              for rule in rules]
+    requests = robots + [(model, {}) for model in models]
+    _say(f"FMUs: {len(requests)} (built two at a time when missing or stale)")
+    built = ensure_fmus(library, requests, fmu_dir, backend=backend,
+                        done=lambda model, fmu: print(f"built {fmu}", flush=True))
+    fmus = [str(f) for f in built[len(robots):]]
     _say("sag validation (Table 6)")
     sag_report = sag.run(out=out / "sag", fmu_dir=fmu_dir, backend=backend)
     print(sag.format_report(sag_report))
