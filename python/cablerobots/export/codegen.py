@@ -22,6 +22,7 @@ from .translate import (
     CALCULATED,
     CONSTANT,
     DERIVATIVE,
+    DISCRETE,
     INPUT,
     OUTPUT,
     PARAMETER,
@@ -30,8 +31,9 @@ from .translate import (
     ScalarVariable,
 )
 
-# Value references index one array: [ x | der(x) | z | u | p | cp | constants ].
-LAYOUT = (STATE, DERIVATIVE, "z", INPUT, PARAMETER, CALCULATED, CONSTANT)
+# Value references index one array: [ x | der(x) | z | u | p | cp | constants | d ], followed
+# by the held conditions of events (no value references).
+LAYOUT = (STATE, DERIVATIVE, "z", INPUT, PARAMETER, CALCULATED, CONSTANT, DISCRETE)
 SET_NONE, SET_PARAMETER, SET_INPUT, SET_START = 0, 1, 2, 3
 
 
@@ -183,8 +185,24 @@ def model_functions(model: OdeModel) -> tuple[list[ca.Function], JacobianColorin
         jac,
         direction,
         ca.Function("cr_check", [t, x, u, p, cp], [dense(checks)]),
+        *_event_functions(model),
     ]
     return functions, coloring
+
+
+def _event_functions(model: OdeModel) -> list[ca.Function]:
+    """cr_event (one event iteration), cr_ind (event indicators), cr_tev (time event instants and
+    sample intervals); see fmu_wrapper.c. None for a model without events."""
+    ev = model.events
+    if ev is None:
+        return []
+    t, x, u, p, cp = model.t, model.x, model.u, model.p, model.cp
+    dense = ca.densify
+    return [
+        ca.Function("cr_event", [t, x, u, p, cp, ev.flags], [dense(ev.x_new), dense(ev.d_new), dense(ev.r_new)]),
+        ca.Function("cr_ind", [t, x, u, p, cp], [dense(ev.indicators)]),
+        ca.Function("cr_tev", [p, cp], [dense(ev.event_times), dense(ev.sample_intervals)]),
+    ]
 
 
 def generate(model: OdeModel, model_identifier: str, experiment: Experiment, directory: Path,
@@ -236,7 +254,7 @@ def _model_data(model: OdeModel, variables: list[ScalarVariable], identifier: st
     start = []
     settable = []
     for v in variables:
-        start.append(_c_double(v.start if v.role in (STATE, INPUT, PARAMETER, CONSTANT) else None))
+        start.append(_c_double(v.start if v.role in (STATE, INPUT, PARAMETER, CONSTANT, DISCRETE) else None))
         if v.role == PARAMETER:
             settable.append(str(SET_PARAMETER))
         elif v.role == INPUT:
@@ -281,10 +299,33 @@ def _model_data(model: OdeModel, variables: list[ScalarVariable], identifier: st
         _c_array("char", "ASSERT_IS_ERROR", ["1" if a.level == "error" else "0" for a in model.assertions]),
         _c_array("char", "ASSERT_PARAMETERS_ONLY", ["1" if a.parameters_only else "0" for a in model.assertions]),
         *_sparse_lu_tables(lu),
+        *_event_tables(model, counts[DISCRETE]),
         "#endif",
         "",
     ]
     return "\n".join(lines)
+
+
+def _event_tables(model: OdeModel, n_discrete: int) -> list[str]:
+    """Sizes and tables of events (events.py): ND discrete variables, NREL held conditions of
+    kind REL_KIND, NIND event indicators (IND_REL: their condition, IND_OP: its operator)."""
+    from .events import OPS
+
+    ev = model.events
+    if ev is None:
+        return ["#define HAS_EVENTS 0", "#define ND 0", "#define NREL 0", "#define NIND 0"]
+    kinds = [str(c.kind) for c in ev.conditions]
+    ops = [str(OPS.index(ev.conditions[k].op)) for k in ev.indicator_conditions]
+    return [
+        "#define HAS_EVENTS 1",
+        f"#define ND {n_discrete}",
+        f"#define NREL {len(ev.conditions)}",
+        f"#define NIND {ev.n_indicators}",
+        _c_array("unsigned char", "REL_KIND", kinds),
+        _c_array("int", "IND_REL", [str(k) for k in ev.indicator_conditions]),
+        _c_array("unsigned char", "IND_OP", ops),
+        _c_array("char* const", "REL_TEXT", [_c_string(f"{c.text} ({c.where})") for c in ev.conditions]),
+    ]
 
 
 def _sparse_lu_tables(lu: sparsity.SparseLU | None) -> list[str]:
@@ -352,7 +393,7 @@ def _model_description(model: OdeModel, variables: list[ScalarVariable], identif
         + _attr("generationTool",
                 f"CableRobots {__version__} builtin exporter (rumoca {RUMOCA_VERSION}, CasADi {ca.__version__})")
         + _attr("variableNamingConvention", "structured")
-        + _attr("numberOfEventIndicators", "0")
+        + _attr("numberOfEventIndicators", str(model.events.n_indicators if model.events else 0))
         + ">"
     )
     if fmi_type in ("me", "me_cs"):
@@ -392,7 +433,7 @@ def _model_description(model: OdeModel, variables: list[ScalarVariable], identif
         out.append("    </ScalarVariable>")
     out.append("  </ModelVariables>")
     out.append("  <ModelStructure>")
-    outputs = [v for v in variables if v.role == OUTPUT]
+    outputs = [v for v in variables if v.role == OUTPUT or v.is_output]
     if outputs:
         out.append("    <Outputs>")
         out += [f'      <Unknown index="{position[id(v)]}"/>' for v in outputs]
@@ -403,7 +444,8 @@ def _model_description(model: OdeModel, variables: list[ScalarVariable], identif
         out += [f'      <Unknown index="{position[id(v)]}"/>' for v in derivatives]
         out.append("    </Derivatives>")
     initial_unknowns = [v for v in variables
-                        if v.role in (OUTPUT, DERIVATIVE, CALCULATED) or (v.role == STATE and not v.exact_start)]
+                        if v.role in (OUTPUT, DERIVATIVE, CALCULATED) or v.is_output
+                        or (v.role == STATE and not v.exact_start)]
     if initial_unknowns:
         out.append("    <InitialUnknowns>")
         out += [f'      <Unknown index="{position[id(v)]}"/>'
@@ -428,5 +470,7 @@ def _fmi_kind(v: ScalarVariable) -> tuple[str, str, str | None]:
         return "output", "continuous", "calculated"
     if v.role == STATE:
         return "local", "continuous", "exact" if v.exact_start else "calculated"
+    if v.role == DISCRETE:
+        return "output" if v.is_output else "local", "discrete", "calculated"
     return "local", "continuous", "calculated"
 

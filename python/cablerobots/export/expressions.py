@@ -116,6 +116,9 @@ EVENT_FUNCTIONS = {
     "Div": lambda a, b: float(math.trunc(a / b)),
 }
 
+# Builtins of events, evaluated by the event context (events.py) where the translator has one.
+EVENT_BUILTINS = {"Pre", "Edge", "Change", "Initial", "Terminal", "Sample"}
+
 UNSUPPORTED_BUILTINS = {
     "Pre": "pre() (discrete-time variables)",
     "Change": "change() (events)",
@@ -156,12 +159,20 @@ class Evaluator:
         functions: dict[str, Any],
         sources: SourceMap,
         der: Callable[[Array, dict], Array] | None = None,
+        events: Any = None,
     ):
         self.scope = Scope(lookup)
         self.functions = functions
         self.sources = sources
         self.der = der
         self._call_depth = 0
+        # event constructs (relations, pre, sample, ...): an events.EventContext, or None
+        self.events = events
+        self._no_event = 0  # inside noEvent()/smooth()
+
+    def _events_on(self) -> bool:
+        """Relations generate events here: not inside noEvent/smooth or a function body."""
+        return self.events is not None and not self._no_event and not self._call_depth
 
     # -- errors ----------------------------------------------------------------------------
     def unsupported(self, what: str, node: Any) -> UnsupportedConstructError:
@@ -358,6 +369,8 @@ class Evaluator:
                 return _matrix_power(lhs, self.integer(body["rhs"], scope))
             return _elementwise(_pow, lhs, rhs)
         if op in ("Lt", "Le", "Gt", "Ge", "Eq", "Neq"):
+            if self._events_on():
+                return self.events.compare(op, lhs, rhs, node)
             return _elementwise(COMPARE[op], lhs, rhs)
         if op == "And":
             return _elementwise(_and, lhs, rhs)
@@ -383,6 +396,8 @@ class Evaluator:
     def _eval_BuiltinCall(self, body, scope, node):
         name = body["function"]
         args = body.get("args") or []
+        if self.events is not None and name in EVENT_BUILTINS:
+            return self.events.builtin(name, args, scope, node)
         if name in UNSUPPORTED_BUILTINS:
             raise self.unsupported(UNSUPPORTED_BUILTINS[name], node)
         if name == "Der":
@@ -390,7 +405,11 @@ class Evaluator:
                 raise self.unsupported("der() outside the model equations", node)
             return self.der(self.eval(args[0], scope), node)
         if name in ("NoEvent", "Smooth"):
-            return self.eval(args[-1], scope)
+            self._no_event += 1
+            try:
+                return self.eval(args[-1], scope)
+            finally:
+                self._no_event -= 1
         if name == "Homotopy":
             return self.eval(args[0], scope)
         if name in SCALAR_FUNCTIONS:
@@ -406,6 +425,8 @@ class Evaluator:
         if name in ("Max", "Min"):
             values = [self.eval(a, scope) for a in args]
             fn = _fmax if name == "Max" else _fmin
+            if len(values) == 2 and self._events_on():
+                return _elementwise(lambda a, b: _first(self.events.extremum(name, a, b, node), fn, a, b), *values)
             if len(values) == 1:
                 items = scalars(values[0])
                 out = items[0]
@@ -495,6 +516,8 @@ class Evaluator:
                     named[arg_name[len(NAMED_ARG):]] = self.eval(call["args"][0], scope)
                     continue
             positional.append(self.eval(arg, scope))
+        if self.events is not None and name == "__rumoca_sample" and len(positional) == 2:
+            return arr(self.events.sample(*(scalars(a)[0] for a in positional), node))
         outputs = self.call(name, positional, named, node)
         return outputs[0] if len(outputs) == 1 else TupleValue(outputs)
 
@@ -826,6 +849,11 @@ def _fmin(a, b):
     if na is not None and nb is not None:
         return min(na, nb)
     return ca.fmin(a, b)
+
+
+def _first(value, fn, *args):
+    """``value`` unless it is None, else ``fn(*args)``."""
+    return fn(*args) if value is None else value
 
 
 def _if_else(cond, a, b):

@@ -22,13 +22,14 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ExportError, UnsupportedConstructError
-from . import blt
-from .expressions import UNSUPPORTED_BUILTINS, Array, Evaluator, TupleValue, arr, scalars, to_number
+from . import blt, events
+from .expressions import EVENT_BUILTINS, UNSUPPORTED_BUILTINS, Array, Evaluator, TupleValue, arr, scalars, to_number
 from .frontend import FrontEndResult
 
 # FMI roles of scalar variables.
 STATE, DERIVATIVE, ALGEBRAIC, OUTPUT, INPUT = "state", "derivative", "algebraic", "output", "input"
 PARAMETER, CALCULATED, CONSTANT = "parameter", "calculatedParameter", "constant"
+DISCRETE = "discrete"  # discrete-time Real, Integer and Boolean variables (events.py)
 
 
 @dataclass
@@ -47,6 +48,7 @@ class ScalarVariable:
     min: float | None = None
     max: float | None = None
     nominal: float | None = None
+    is_output: bool = False  # a discrete variable that is an output of the model
 
 
 @dataclass
@@ -77,6 +79,9 @@ class OdeModel:
     xdot: ca.SX  # in t, x, u, p, cp
     z: ca.SX  # in t, x, u, p, cp
     assertions: list[Assertion] = field(default_factory=list)
+    # Events (events.py); where there are, cp is [calculated parameters | one placeholder per
+    # constant | discrete variables | held conditions], the layout of the wrapper's array.
+    events: events.EventSystem | None = None
 
     def role(self, role: str) -> list[ScalarVariable]:
         return [v for v in self.variables if v.role == role]
@@ -118,6 +123,9 @@ class Translator:
         self.state_start_nodes: list[tuple[dict, str]] = []
         self._der_vectors: tuple | None = None  # (x, der(x), z and u, state name -> der symbol)
         self._cp_vectors: tuple | None = None  # (calculated parameter symbols, their expressions)
+        self.events: events.EventContext | None = None
+        self.d_syms: list[ca.SX] = []  # discrete variables
+        self.pre_syms: list[ca.SX] = []  # their pre() values
 
     # -- errors ----------------------------------------------------------------------------
     def where(self, entry: dict) -> str:
@@ -128,6 +136,7 @@ class Translator:
         self._refuse_events()
         self._declare_parameters()
         self._declare_unknowns()
+        self._declare_events()
         equations = self._model_equations()
         names = [v.name for v in self.variables if v.role == DERIVATIVE] + \
                 [v.name for v in self.variables if v.role in (ALGEBRAIC, OUTPUT)]
@@ -139,6 +148,11 @@ class Translator:
         z = ca.vertcat(*solution[nx:]) if solution[nx:] else ca.SX(0, 1)
         init = self._initialisation(equations)
         assertions = self._assertions(dict(zip([s.name() for s in unknowns], solution)))
+        event_system = events.build_event_system(self, unknowns, solution)
+        cp = self.cp_syms
+        if event_system is not None:
+            placeholders = [ca.SX.sym(f"constant[{k}]") for k in range(len(self.role_of(CONSTANT)))]
+            cp = cp + placeholders + self.d_syms + [c.held for c in event_system.conditions]
         return OdeModel(
             name=self.front.model,
             description=self.front.description,
@@ -147,7 +161,7 @@ class Translator:
             x=_vec(self.x_syms),
             u=_vec(self.u_syms),
             p=_vec(self.p_syms),
-            cp=_vec(self.cp_syms),
+            cp=_vec(cp),
             xs=_vec(self.xs_syms),
             calc=_vec(self.cp_exprs),
             start=_vec(self.start_exprs),
@@ -155,60 +169,67 @@ class Translator:
             xdot=xdot,
             z=z,
             assertions=assertions,
+            events=event_system,
         )
 
-    # -- events are not supported -----------------------------------------------------------
+    def role_of(self, role: str) -> list[ScalarVariable]:
+        return [v for v in self.variables if v.role == role]
+
+    # -- events (events.py) ------------------------------------------------------------------
+    def _declare_events(self) -> None:
+        """The event context of the evaluators, and the discrete variables."""
+        fc = self.dae.get("f_c") or []
+        varying = [self.t] + self.x_syms + self.xd_syms + self.z_syms + self.u_syms
+        self.events = events.EventContext(self.sources, lambda node: self._where_node(node), varying, self.env.get)
+        if fc:
+            target = fc[0].get("lhs")
+            name = target.get("name") if isinstance(target, dict) else str(target)
+            self.events.condition_array = name.split("[")[0]
+            self.events.condition_nodes = [eq["rhs"] for eq in fc]
+        entries = {**(self.dae.get("z") or {}), **(self.dae.get("m") or {})}
+        entries.pop(self.events.condition_array, None)
+        self.d_syms, self.pre_syms = events.declare_discrete(self, entries)
+        self.events._varying += self.d_syms + self.pre_syms
+
+    def _where_node(self, node: Any) -> str:
+        from .expressions import _find_name, _find_span
+
+        return self.sources.locate(_find_span(node), _find_name(node))
+
+    # -- event constructs without support -------------------------------------------------- -----------------------------------------------------------
     def _refuse_events(self) -> None:
-        # Name the construct the user wrote (pre(), sample(), when) before its consequences
-        # in the DAE (discrete variables, relations) would be reported instead.
+        """Event constructs the builtin backend does not handle (the others: events.py)."""
         flat = self.front.flat
         for node in _walk(flat.get("equations") or [], flat.get("initial_equations") or []):
             call = node.get("BuiltinCall")
-            if isinstance(call, dict) and call.get("function") in UNSUPPORTED_BUILTINS:
+            name = call.get("function") if isinstance(call, dict) else None
+            if name in UNSUPPORTED_BUILTINS and name not in EVENT_BUILTINS and name != "Reinit":
                 raise UnsupportedConstructError(
-                    f"unsupported Modelica construct: {UNSUPPORTED_BUILTINS[call['function']]} "
+                    f"unsupported Modelica construct: {UNSUPPORTED_BUILTINS[name]} "
                     f"({self.sources.locate(_span_of(node))})")
-        for clause in flat.get("when_clauses") or []:
-            cond = clause.get("condition")
-            text = (self.sources.text(_span_of(cond)) or "").strip()
-            raise UnsupportedConstructError(
-                f"unsupported Modelica construct: when-clause `when {text}` ({self.sources.locate(_span_of(cond))}); "
-                "the builtin backend has no event handling")
         dae = self.dae
-        for eq in dae.get("f_c") or []:
-            relation = eq.get("rhs")
-            text = self.sources.text(_span_of(relation)) or "a relation"
-            raise UnsupportedConstructError(
-                f"unsupported Modelica construct: event-generating relation `{text.strip()}` in "
-                f"{eq.get('origin', 'an equation')} ({self.sources.locate(_span_of(relation))}); "
-                "the builtin backend has no event handling: wrap smooth conditions in noEvent()"
-            )
-        for key, what in (("z", "discrete-time Real variables"), ("m", "discrete-valued variables"),
-                          ("f_z", "discrete equations"), ("f_m", "discrete equations")):
-            items = dae.get(key) or {}
-            if items:
-                first = next(iter(items.values())) if isinstance(items, dict) else items[0]
-                name = first.get("name", "") if isinstance(first, dict) else ""
-                if key == "m" and name:
-                    what = f"time-varying {self.types.get(name, 'discrete')} variable"
-                raise UnsupportedConstructError(
-                    f"unsupported Modelica construct: {what} "
-                    f"({name}, {self.where(first) if isinstance(first, dict) else '?'}); "
-                    "the builtin backend handles continuous-time models only"
-                )
+        for key, what in (("synthetic_root_conditions", "event conditions rumoca synthesised"),
+                          ("triggered_conditions", "clocked (synchronous) conditions"),
+                          ("intervals", "clock intervals"), ("timings", "clocked partitions")):
+            if dae.get(key):
+                raise UnsupportedConstructError(f"unsupported Modelica construct: {what} ({self.front.model})")
         for action in dae.get("event_actions") or []:
             kind = action.get("kind") or {}
             if isinstance(kind, dict) and "Assert" in kind:
                 continue  # asserts are taken from the flat model, where they are intact
             raise UnsupportedConstructError(
-                f"unsupported Modelica construct: when-clause or event action ({action.get('origin', '?')})"
+                f"unsupported Modelica construct: event action {next(iter(kind), '?') if isinstance(kind, dict) else kind} "
+                f"({action.get('origin', '?')})"
             )
-        if dae.get("scheduled_time_events"):
-            raise UnsupportedConstructError("unsupported Modelica construct: time events")
+        if flat.get("initial_algorithms") or any(_walk_when(a) for a in flat.get("algorithms") or []):
+            raise UnsupportedConstructError(
+                f"unsupported Modelica construct: when-statement in an algorithm section ({self.front.model})")
 
     # -- parameters ------------------------------------------------------------------------
     def _declare_parameters(self) -> None:
         entries = {**(self.dae.get("constants") or {}), **(self.dae.get("p") or {})}
+        # rumoca's pre() values (__pre__.v) are no parameters: events.py gives them their meaning
+        entries = {k: v for k, v in entries.items() if not k.startswith(events.PRE_PREFIX)}
         self._param_entries = entries
         self._resolving: set[str] = set()
         evaluator = Evaluator(self._binding_lookup, self.dae.get("functions") or {}, self.sources)
@@ -314,6 +335,7 @@ class Translator:
         self.xs_syms: list[ca.SX] = []
         self.start_exprs: list[Any] = []
         start_eval = Evaluator(self._env_lookup, dae.get("functions") or {}, self.sources)
+        self._start_eval = start_eval
         states = []
         for name, entry in (dae.get("x") or {}).items():
             dims = _dims(entry)
@@ -414,6 +436,10 @@ class Translator:
         self.env[name] = np.array(syms, dtype=object).reshape(dims) if dims else arr(syms[0])
 
     def _env_lookup(self, name: str) -> Array | None:
+        if self.events is not None:
+            value = self.events.lookup(name)
+            if value is not None:
+                return value
         return self.env.get(name)
 
     # -- equations -------------------------------------------------------------------------
@@ -442,7 +468,9 @@ class Translator:
         return out
 
     def _model_equations(self) -> list[blt.Equation]:
-        self._eval = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources, der=self._der)
+        self._eval = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources, der=self._der,
+                               events=self.events)
+        self.events.evaluator = self._eval
         return self._equations(self.dae.get("f_x") or [], self.dae.get("structured_equations") or [],
                                self._eval)
 
@@ -540,7 +568,8 @@ class Translator:
         nx = len(self.x_syms)
         if nx == 0:
             return ca.SX(0, 1)
-        evaluator = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources, der=self._init_der)
+        evaluator = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources, der=self._init_der,
+                              events=self.events)
         state_names = [v.name for v in self.variables if v.role == STATE]
         fixed: set[int] = set()
         replaced: set[int] = set()  # rumoca's fixed-start equations: our start equations replace them
@@ -775,6 +804,11 @@ def _eval_source_expression(text: str, lookup) -> Array:
         raise ValueError(ast.dump(node))
 
     return ev(tree.body)
+
+
+def _walk_when(algorithm: Any) -> bool:
+    """Whether an algorithm section holds a when-statement."""
+    return any("When" in node for node in _walk(algorithm))
 
 
 def _walk(*roots: Any):

@@ -44,13 +44,27 @@
 #define OFF_P (OFF_U + NU)
 #define OFF_CP (OFF_P + NP)
 #define OFF_C (OFF_CP + NCP)
-#define NR (OFF_C + NC)
+#define OFF_D (OFF_C + NC)  /* discrete variables (events) */
+#define OFF_R (OFF_D + ND)  /* held conditions of events: no value references */
+#define NVR OFF_R           /* value references */
+#define NR (OFF_R + NREL)
+/* The model functions read [cp | constants | d | r] as their cp argument (events.py). */
+#define NCPX (NCP + NC + ND + NREL)
 #define DIM(n) ((n) > 0 ? (n) : 1)
 
 typedef enum { ST_INSTANTIATED, ST_INIT, ST_EVENT, ST_CONT, ST_STEP, ST_TERMINATED, ST_ERROR } State;
 
 typedef int (*cr_fn)(const casadi_real **arg, casadi_real **res, casadi_int *iw, casadi_real *w, int mem);
 typedef int (*cr_work_fn)(casadi_int *sz_arg, casadi_int *sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+
+/* Per-instance state of events besides R (discrete variables R[OFF_D..], held conditions
+ * R[OFF_R..]): the instants of time events and samples, and how many samples have fired. */
+typedef struct {
+    double t_event[DIM(NREL)];  /* time event instant or first sample, per condition (NaN: none) */
+    double interval[DIM(NREL)]; /* sample interval (0: not a sample) */
+    double n_sample[DIM(NREL)]; /* samples fired: the next one is at t_event + n_sample*interval */
+    int x_changed;              /* the last event instant changed the states (reinit) */
+} EventState;
 
 typedef struct {
     fmi2CallbackFunctions cb;
@@ -89,9 +103,16 @@ typedef struct {
     double du[DIM(NU)];
     double u_step[DIM(NU)];
     double t_step;
+    EventState ev;
 } Model;
 
 static const double ZERO[1] = {0.0};
+
+#if HAS_EVENTS
+static fmi2Status ev_initialize(Model *m);
+static fmi2Status ev_iterate(Model *m, int init);
+static double ev_next_time(const Model *m, int *defined);
+#endif
 
 #if USE_SPARSE_LU
 static int rb_lsetup_cb(void *ctx, double t, const double *x, int jac_ok, double hgamma_inv, double *dfdt);
@@ -138,14 +159,14 @@ static int call(Model *m, cr_fn f, int n_in, const double **in, int n_out, doubl
 #define WPTR(off, n) ((n) > 0 ? m->R + (off) : NULL)
 
 static int eval_rhs_at(Model *m, double t, const double *x, double *xdot) {
-    const double *in[5] = {&t, NX ? x : ZERO, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCP)};
+    const double *in[5] = {&t, NX ? x : ZERO, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCPX)};
     double *out[1] = {xdot};
     if (NX == 0) return 0;
     return call(m, cr_rhs, 5, in, 1, out);
 }
 
 static int eval_all(Model *m) {
-    const double *in[5] = {&m->time, PTR(OFF_X, NX), PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCP)};
+    const double *in[5] = {&m->time, PTR(OFF_X, NX), PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCPX)};
     double *out[2] = {WPTR(OFF_XD, NX), WPTR(OFF_Z, NZ)};
     if (m->all_fresh) return 0;
     if (call(m, cr_ode, 5, in, 2, out)) return 1;
@@ -173,7 +194,7 @@ static int nonfinite(const double *v, int n) {
 static fmi2Status check_asserts(Model *m, int parameters_only) {
 #if N_ASSERT > 0
     double ok[N_ASSERT];
-    const double *in[5] = {&m->time, PTR(OFF_X, NX), PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCP)};
+    const double *in[5] = {&m->time, PTR(OFF_X, NX), PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCPX)};
     double *out[1] = {ok};
     int i;
     fmi2Status status = fmi2OK;
@@ -210,7 +231,7 @@ static fmi2Status initialize(Model *m) {
     status = check_asserts(m, 1);
     if (status == fmi2Error) return status;
     if (NX > 0) {
-        const double *in_s[2] = {PTR(OFF_P, NP), PTR(OFF_CP, NCP)};
+        const double *in_s[2] = {PTR(OFF_P, NP), PTR(OFF_CP, NCPX)};
         double *out_s[1] = {xs_default};
         const double *in_i[5];
         double *out_i[1];
@@ -219,12 +240,15 @@ static fmi2Status initialize(Model *m) {
         in_i[0] = &m->time;
         in_i[1] = PTR(OFF_U, NU);
         in_i[2] = PTR(OFF_P, NP);
-        in_i[3] = PTR(OFF_CP, NCP);
+        in_i[3] = PTR(OFF_CP, NCPX);
         in_i[4] = m->xs;
         out_i[0] = m->R + OFF_X;
         if (call(m, cr_init, 5, in_i, 1, out_i)) return fail(m, "%s", "the initialisation problem failed");
         if (nonfinite(m->R + OFF_X, NX)) return fail(m, "%s", "the initial states are not finite (check the parameters)");
     }
+#if HAS_EVENTS
+    if (ev_initialize(m) == fmi2Error) return fmi2Error;
+#endif
     invalidate(m);
     if (eval_all(m)) return fail(m, "%s", "evaluating the model equations failed");
     return status;
@@ -271,6 +295,9 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     m->logging = loggingOn;
     m->name = (char *)alloc(m, strlen(tmp.name) + 1, 1);
     if (m->name) strcpy(m->name, tmp.name);
+#if HAS_EVENTS
+    cr_work_fn event_works[] = {cr_event_work, cr_ind_work, cr_tev_work};
+#endif
     for (i = 0; i < (int)(sizeof works / sizeof works[0]); i++) {
         works[i](&a, &r, &iw, &w);
         if (a > sz_arg) sz_arg = a;
@@ -278,6 +305,15 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         if (iw > sz_iw) sz_iw = iw;
         if (w > sz_w) sz_w = w;
     }
+#if HAS_EVENTS
+    for (i = 0; i < (int)(sizeof event_works / sizeof event_works[0]); i++) {
+        event_works[i](&a, &r, &iw, &w);
+        if (a > sz_arg) sz_arg = a;
+        if (r > sz_res) sz_res = r;
+        if (iw > sz_iw) sz_iw = iw;
+        if (w > sz_w) sz_w = w;
+    }
+#endif
     m->arg = (const casadi_real **)alloc(m, (size_t)sz_arg + 8, sizeof(casadi_real *));
     m->res = (casadi_real **)alloc(m, (size_t)sz_res + 8, sizeof(casadi_real *));
     m->iw = (casadi_int *)alloc(m, (size_t)sz_iw + 1, sizeof(casadi_int));
@@ -287,7 +323,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         fmi2FreeInstance(m);
         return NULL;
     }
-    for (i = 0; i < NR; i++) m->R[i] = R_START[i];
+    for (i = 0; i < NVR; i++) m->R[i] = R_START[i];
     m->state = ST_INSTANTIATED;
     m->tolerance = 1e-6;
     return m;
@@ -357,6 +393,13 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
         rb_set_linear_solver(m->rb, rb_lsetup_cb, rb_lsolve_cb);
 #endif
     }
+#if HAS_EVENTS
+    /* the event instant at the start time (samples starting there, time events due) */
+    if (ev_iterate(m, 0) == fmi2Error) {
+        m->state = ST_ERROR;
+        return fmi2Error;
+    }
+#endif
     m->state = (m->type == fmi2ModelExchange) ? ST_EVENT : ST_STEP;
     return status;
 }
@@ -372,7 +415,7 @@ fmi2Status fmi2Reset(fmi2Component c) {
     Model *m = (Model *)c;
     int i;
     if (!m) return fmi2Error;
-    for (i = 0; i < NR; i++) m->R[i] = R_START[i];
+    for (i = 0; i < NR; i++) m->R[i] = i < NVR ? R_START[i] : 0.0;
     if (m->rb) {
         rb_free(m->rb);
         m->rb = NULL;
@@ -390,7 +433,7 @@ static fmi2Status ensure_values(Model *m, const fmi2ValueReference vr[], size_t 
     size_t i;
     int need = 0;
     for (i = 0; i < nvr; i++) {
-        if (vr[i] >= NR) return fail(m, "%s", "value reference out of range");
+        if (vr[i] >= NVR) return fail(m, "%s", "value reference out of range");
         if ((vr[i] >= OFF_XD && vr[i] < OFF_U) || (vr[i] >= OFF_CP && vr[i] < OFF_C)) need = 1;
     }
     if (!need || m->state == ST_INSTANTIATED || m->all_fresh) return fmi2OK;
@@ -436,7 +479,7 @@ fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 /* What may be set now: parameters and state starts before initialisation ends, inputs always. */
 static fmi2Status settable(Model *m, fmi2ValueReference vr) {
     unsigned char kind;
-    if (vr >= NR) return fail(m, "%s", "value reference out of range");
+    if (vr >= NVR) return fail(m, "%s", "value reference out of range");
     kind = SETTABLE[vr];
     if (kind == SET_INPUT) return fmi2OK;
     if ((kind == SET_PARAMETER || kind == SET_START) && (m->state == ST_INSTANTIATED || m->state == ST_INIT))
@@ -549,7 +592,7 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
     in[1] = PTR(OFF_X, NX);
     in[2] = PTR(OFF_U, NU);
     in[3] = PTR(OFF_P, NP);
-    in[4] = PTR(OFF_CP, NCP);
+    in[4] = PTR(OFF_CP, NCPX);
     in[5] = dx;
     in[6] = du;
     out[0] = dxd;
@@ -585,6 +628,20 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) {
     info->valuesOfContinuousStatesChanged = fmi2False;
     info->nextEventTimeDefined = fmi2False;
     info->nextEventTime = 0;
+#if HAS_EVENTS
+    {
+        int defined;
+        double next;
+        if (ev_iterate(m, 0) == fmi2Error) {
+            m->state = ST_ERROR;
+            return fmi2Error;
+        }
+        info->valuesOfContinuousStatesChanged = m->ev.x_changed ? fmi2True : fmi2False;
+        next = ev_next_time(m, &defined);
+        info->nextEventTimeDefined = defined ? fmi2True : fmi2False;
+        info->nextEventTime = defined ? next : 0;
+    }
+#endif
     return fmi2OK;
 }
 
@@ -634,9 +691,18 @@ fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx
 }
 
 fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real eventIndicators[], size_t ni) {
-    (void)c;
+    Model *m = (Model *)c;
+    if (!m || ni != (size_t)NIND) return fmi2Error;
+#if NIND > 0
+    {
+        const double *in[5] = {&m->time, PTR(OFF_X, NX), PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCPX)};
+        double *out[1] = {eventIndicators};
+        if (call(m, cr_ind, 5, in, 1, out)) return fail(m, "%s", "evaluating the event indicators failed");
+    }
+#else
     (void)eventIndicators;
-    return ni == 0 ? fmi2OK : fmi2Error;
+#endif
+    return fmi2OK;
 }
 
 fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
@@ -676,7 +742,7 @@ static int rb_rhs_cb(void *ctx, double t, const double *x, double *f) {
 
 /* The compressed Jacobian (and the symbolic dense rows) into m->jac_c, and df/dt. */
 static int eval_jac_c(Model *m, double t, const double *x, double *dfdt) {
-    const double *in[5] = {&t, x, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCP)};
+    const double *in[5] = {&t, x, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCPX)};
     double *out[2] = {m->jac_c, JAC_NSYMBOLIC > 0 ? m->jac_c + NX * (JAC_NCOLORS + 1) : NULL};
     int j;
     inputs_at(m, t);
@@ -685,7 +751,7 @@ static int eval_jac_c(Model *m, double t, const double *x, double *dfdt) {
     if (NU > 0 && has_input_derivatives(m)) {
         /* moving inputs: d f/dt also has (d f/d u) du */
         double dx[DIM(NX)], dxd[DIM(NX)], dy[DIM(NY)];
-        const double *in_d[7] = {&t, x, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCP), dx, m->du};
+        const double *in_d[7] = {&t, x, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCPX), dx, m->du};
         double *out_d[2] = {dxd, dy};
         memset(dx, 0, sizeof dx);
         if (call(m, cr_dir, 7, in_d, 2, out_d)) return 1;
@@ -744,6 +810,259 @@ static int rb_lsolve_cb(void *ctx, double *b) {
 }
 #endif
 
+/* ------------------------------------------------------------------------- Events --- */
+/* The event semantics are described in events.py. cr_event(t, x, u, p, cpx, flags) -> (x, d, r)
+ * is one event iteration: with R[OFF_D..] as pre(d) and R[OFF_R..] as the held conditions it
+ * solves the event equations; flags = [initial(), due/firing flag per condition]. */
+#define EV_FAILED 100 /* ev_advance: the event iteration failed (reported already) */
+#if HAS_EVENTS
+#define REL_STATE 0
+#define REL_TIME 1
+#define REL_SAMPLE 3
+#define EV_MAX_ITERATIONS 100
+
+static double ev_tolerance(double t) { return 1e-9 * (1.0 + fabs(t)); }
+
+static double ev_next_sample(const Model *m, int k) {
+    return m->ev.t_event[k] + m->ev.n_sample[k] * m->ev.interval[k];
+}
+
+/* The flags of the instant m->time: time events due now, samples firing now (not at
+ * initialisation: the sample at the start time fires at the first event instant after it). */
+static int ev_flags(const Model *m, int init, double *flags) {
+    int k, any = 0;
+    const double tol = ev_tolerance(m->time);
+    flags[0] = init ? 1.0 : 0.0;
+    for (k = 0; k < NREL; k++) {
+        double due = 0.0;
+        if (REL_KIND[k] == REL_TIME) due = fabs(m->time - m->ev.t_event[k]) <= tol;
+        else if (REL_KIND[k] == REL_SAMPLE) due = !init && m->time >= ev_next_sample(m, k) - tol;
+        flags[1 + k] = due;
+        any |= due != 0.0;
+    }
+    return any;
+}
+
+/* The next time event or sample after m->time. */
+static double ev_next_time(const Model *m, int *defined) {
+    double next = INFINITY;
+    const double tol = ev_tolerance(m->time);
+    int k;
+    for (k = 0; k < NREL; k++) {
+        double t = INFINITY;
+        if (REL_KIND[k] == REL_TIME) t = m->ev.t_event[k];
+        else if (REL_KIND[k] == REL_SAMPLE) t = ev_next_sample(m, k);
+        if (t > m->time + tol && t < next) next = t;
+    }
+    *defined = isfinite(next);
+    return next;
+}
+
+/* One event instant at m->time: event iterations until the states, the discrete variables and
+ * the conditions no longer change. */
+static fmi2Status ev_iterate(Model *m, int init) {
+    double flags[NREL + 1], xn[DIM(NX)], dn[DIM(ND)], rn[DIM(NREL)];
+    double *out[3] = {xn, dn, rn};
+    int iteration, i, changed = 1;
+    ev_flags(m, init, flags);
+    m->ev.x_changed = 0;
+    for (iteration = 0; changed && iteration < EV_MAX_ITERATIONS; iteration++) {
+        const double *in[6] = {&m->time, PTR(OFF_X, NX), PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCPX), flags};
+        if (call(m, cr_event, 6, in, 3, out)) return fail(m, "%s", "evaluating the event equations failed");
+        if (nonfinite(xn, NX) || nonfinite(dn, ND)) {
+            logmsg(m, fmi2Error, "logStatusError", "t = %g: the event equations give a non-finite value", m->time);
+            return fmi2Error;
+        }
+        changed = 0;
+        for (i = 0; i < NX; i++)
+            if (xn[i] != m->R[OFF_X + i]) changed = m->ev.x_changed = 1;
+        for (i = 0; i < ND; i++)
+            if (dn[i] != m->R[OFF_D + i]) changed = 1;
+        for (i = 0; i < NREL; i++)
+            if (rn[i] != m->R[OFF_R + i]) changed = 1;
+        if (NX > 0) memcpy(m->R + OFF_X, xn, sizeof(double) * NX);
+        if (ND > 0) memcpy(m->R + OFF_D, dn, sizeof(double) * ND);
+        memcpy(m->R + OFF_R, rn, sizeof(double) * NREL);
+        invalidate(m);
+    }
+    if (changed) {
+        logmsg(m, fmi2Error, "logStatusError", "t = %g: the event iteration does not converge in %d iterations",
+               m->time, EV_MAX_ITERATIONS);
+        return fmi2Error;
+    }
+    /* a sample is true at its instant only */
+    for (i = 0; i < NREL; i++)
+        if (REL_KIND[i] == REL_SAMPLE && flags[1 + i] != 0.0) {
+            m->ev.n_sample[i] += 1.0;
+            m->R[OFF_R + i] = 0.0;
+        }
+    return fmi2OK;
+}
+
+/* Initialisation: discrete variables from their start values, the instants of time events and
+ * samples, the conditions at the initial point (the initial states are solved again when they
+ * depend on them), then the initial event iteration (initial() true). Idempotent. */
+static fmi2Status ev_initialize(Model *m) {
+    double flags[NREL + 1], xn[DIM(NX)], dn[DIM(ND)], rn[DIM(NREL)];
+    double *out[3] = {xn, dn, rn};
+    int k, pass, same = 0;
+    {
+        const double *in[2] = {PTR(OFF_P, NP), PTR(OFF_CP, NCPX)};
+        double *out_t[2] = {m->ev.t_event, m->ev.interval};
+        for (k = 0; k < ND; k++) m->R[OFF_D + k] = R_START[OFF_D + k];
+        for (k = 0; k < NREL; k++) m->R[OFF_R + k] = 0.0;
+        if (call(m, cr_tev, 2, in, 2, out_t)) return fail(m, "%s", "evaluating the time events failed");
+    }
+    for (k = 0; k < NREL; k++) {
+        m->ev.n_sample[k] = 0.0;
+        if (REL_KIND[k] != REL_SAMPLE) continue;
+        if (!(m->ev.interval[k] > 0.0) || !isfinite(m->ev.interval[k]) || !isfinite(m->ev.t_event[k])) {
+            logmsg(m, fmi2Error, "logStatusError", "sample interval %g is not positive: %s", m->ev.interval[k], REL_TEXT[k]);
+            return fmi2Error;
+        }
+        if (m->time > m->ev.t_event[k])
+            m->ev.n_sample[k] = ceil((m->time - m->ev.t_event[k]) / m->ev.interval[k] - 1e-9);
+    }
+    ev_flags(m, 1, flags);
+    for (pass = 0; pass < 10 && !same; pass++) {
+        const double *in[6] = {&m->time, PTR(OFF_X, NX), PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCPX), flags};
+        if (call(m, cr_event, 6, in, 3, out)) return fail(m, "%s", "evaluating the event equations failed");
+        same = memcmp(rn, m->R + OFF_R, sizeof(double) * NREL) == 0;
+        memcpy(m->R + OFF_R, rn, sizeof(double) * NREL);
+        if (!same && NX > 0) {
+            const double *in_i[5] = {&m->time, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCPX), m->xs};
+            double *out_i[1] = {m->R + OFF_X};
+            if (call(m, cr_init, 5, in_i, 1, out_i)) return fail(m, "%s", "the initialisation problem failed");
+        }
+    }
+    invalidate(m);
+    return ev_iterate(m, 1);
+}
+
+/* Whether a condition with an event indicator has changed since the last event at (t, x). */
+static int ev_crossed(Model *m, double t, const double *x, double *g) {
+#if NIND > 0
+    const double *in[5] = {&t, x, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCPX)};
+    double *out[1] = {g};
+    int k, crossed = 0;
+    inputs_at(m, t);
+    if (call(m, cr_ind, 5, in, 1, out)) return -1;
+    for (k = 0; k < NIND; k++) {
+        int live;
+        switch (IND_OP[k]) {
+        case 0: live = g[k] > 0; break;
+        case 1: live = g[k] >= 0; break;
+        case 2: live = g[k] < 0; break;
+        case 3: live = g[k] <= 0; break;
+        case 4: live = g[k] == 0; break;
+        default: live = g[k] != 0; break;
+        }
+        if (live != (m->R[OFF_R + IND_REL[k]] != 0.0)) crossed = 1;
+    }
+    return crossed;
+#else
+    (void)m;
+    (void)t;
+    (void)x;
+    (void)g;
+    return 0;
+#endif
+}
+
+/* Locate the first change of a condition in (ta, tb] (not changed at ta, changed at tb) by the
+ * Illinois method on the event indicators, where the states inside the step come from
+ * integrating again from (ta, xa). On return (*tb, xb) is the first point found where a
+ * condition has changed, at most ev_tolerance-ish after the crossing. */
+static int ev_locate(Model *m, double ta, double *xa, double *tb, double *xb) {
+    double ga[DIM(NIND)], gb[DIM(NIND)], gm[DIM(NIND)], xm[DIM(NX)];
+    double wa = 1.0, wb = 1.0; /* Illinois weights of the retained end points */
+    int iteration, k, side = 0, code;
+    if (ev_crossed(m, ta, xa, ga) < 0 || ev_crossed(m, *tb, xb, gb) < 0) return RB_RHS_FAILED;
+    for (iteration = 0; iteration < 200 && *tb - ta > 1e-12 * (1.0 + fabs(*tb)); iteration++) {
+        double tm = *tb, width = *tb - ta;
+        int crossed;
+        for (k = 0; k < NIND; k++) {
+            double a = wa * ga[k], b = wb * gb[k];
+            if ((a < 0) != (b < 0) || (a > 0) != (b > 0)) {
+                double est = ta + width * a / (a - b);
+                if (est < tm) tm = est;
+            }
+        }
+        if (!(tm > ta + 1e-3 * width) || !(tm < *tb - 1e-3 * width)) tm = ta + 0.5 * width;
+        if (iteration % 8 == 7) tm = ta + 0.5 * width; /* a bisection now and then: guaranteed progress */
+        memcpy(xm, xa, sizeof(double) * NX);
+        {
+            double t = ta;
+            code = rb_advance(m->rb, m, rb_rhs_cb, rb_jac_cb, &t, tm, xm);
+            if (code != RB_OK) return code;
+        }
+        crossed = ev_crossed(m, tm, xm, gm);
+        if (crossed < 0) return RB_RHS_FAILED;
+        if (crossed) {
+            *tb = tm;
+            memcpy(xb, xm, sizeof(double) * NX);
+            memcpy(gb, gm, sizeof(double) * NIND);
+            wb = 1.0;
+            if (side == 1) wa *= 0.5;
+            side = 1;
+        } else {
+            ta = tm;
+            memcpy(xa, xm, sizeof(double) * NX);
+            memcpy(ga, gm, sizeof(double) * NIND);
+            wa = 1.0;
+            if (side == -1) wb *= 0.5;
+            side = -1;
+        }
+    }
+    return RB_OK;
+}
+
+/* Integrate from *t towards tnext one solver step at a time, checking the conditions after each
+ * step; stops at the first crossing (*found = 1, (*t, x) just after it). */
+static int ev_integrate(Model *m, double *t, double tnext, int *found) {
+    double x0[DIM(NX)], g[DIM(NIND)];
+    double *x = m->R + OFF_X;
+    *found = 0;
+    while (*t < tnext) {
+        double t0 = *t, target, h = m->rb->h;
+        int code, crossed;
+        target = (h > 0.0 && t0 + 1.5 * h < tnext) ? t0 + h : tnext;
+        memcpy(x0, x, sizeof(double) * NX);
+        code = rb_advance(m->rb, m, rb_rhs_cb, rb_jac_cb, t, target, x);
+        if (code != RB_OK) return code;
+        crossed = ev_crossed(m, *t, x, g);
+        if (crossed < 0) return RB_RHS_FAILED;
+        if (crossed) {
+            *found = 1;
+            return ev_locate(m, t0, x0, t, x);
+        }
+    }
+    return RB_OK;
+}
+
+/* Co-Simulation: integrate from *t to tend handling every event on the way (time events and
+ * samples exactly, state events located inside the solver steps). */
+static int ev_advance(Model *m, double *t, double tend) {
+    while (*t < tend) {
+        int defined, found = 0, code = RB_OK;
+        double flags[NREL + 1], tnext = ev_next_time(m, &defined);
+        if (!defined || tnext > tend) tnext = tend;
+        if (NX > 0 && NIND > 0) code = ev_integrate(m, t, tnext, &found);
+        else if (NX > 0) code = rb_advance(m->rb, m, rb_rhs_cb, rb_jac_cb, t, tnext, m->R + OFF_X);
+        else *t = tnext;
+        if (code != RB_OK) return code;
+        m->time = *t;
+        inputs_at(m, *t);
+        invalidate(m);
+        if (found || ev_flags(m, 0, flags)) {
+            if (ev_iterate(m, 0) != fmi2OK) return EV_FAILED;
+            if (m->rb) rb_reset(m->rb); /* a discontinuity: choose the step size afresh */
+        }
+    }
+    return RB_OK;
+}
+#endif
+
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
                       fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
     Model *m = (Model *)c;
@@ -758,14 +1077,19 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     tend = currentCommunicationPoint + communicationStepSize;
     for (i = 0; i < NU; i++) m->u_step[i] = m->R[OFF_U + i];
     m->t_step = t;
-    if (NX > 0) {
+    if (NX > 0 || HAS_EVENTS) {
+#if HAS_EVENTS
+        code = ev_advance(m, &t, tend);
+#else
         code = rb_advance(m->rb, m, rb_rhs_cb, rb_jac_cb, &t, tend, m->R + OFF_X);
+#endif
         if (code != RB_OK) {
             m->time = t;
             inputs_at(m, t);
             invalidate(m);
             m->state = ST_ERROR;
-            logmsg(m, fmi2Error, "logStatusError", "integration failed at t = %.9g: %s", t, rb_strerror(code));
+            logmsg(m, fmi2Error, "logStatusError", "integration failed at t = %.9g: %s", t,
+                   code == EV_FAILED ? "event handling failed" : rb_strerror(code));
             return fmi2Error;
         }
     }

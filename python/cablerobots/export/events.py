@@ -1,0 +1,527 @@
+"""Events of the builtin exporter: relations, discrete variables, when-clauses, samples.
+
+rumoca lowers a model's event constructs into its DAE: ``f_c`` defines a condition array
+(``c[k] = h <= 0``, ``c[k] = sample(0, Ts)``, ...), when-clauses become guarded equations in
+``f_z`` (discrete Reals, and ``guarded reinit(x)``) and ``f_m`` (Integers, Booleans) whose guards
+read ``c[k] and not pre(c[k])``, and ``pre(v)`` is a reference to ``__pre__.v``.
+
+Modelica semantics, as the FMU implements them:
+
+- every relation on time-varying values (and ``max``/``min`` of them, ``sample``) is a *held
+  condition*: between events it keeps the value it had at the last event (``r`` below); at an
+  event it is evaluated afresh ("live"). A relation of states or inputs has an event indicator
+  ``lhs - rhs`` (FMI state event); one of time alone, affine in time, is a time event whose
+  instant is known in advance (right-limit semantics at that instant: ``time > t0`` is true at
+  ``t0``); one of discrete variables only changes at events. ``noEvent``/``smooth`` and
+  function bodies evaluate relations directly, without events.
+- at an event the FMU iterates: with the discrete values ``d`` of the previous iteration as
+  ``pre(d)`` and the held conditions ``r`` as ``pre`` of the conditions, it solves the whole
+  system (continuous and discrete equations together, relations live) for the new ``d``,
+  applies ``reinit``, and repeats until nothing changes (``cr_event`` in the C code).
+- ``initial()`` is true in the initialisation iteration only; a when-clause does not fire at
+  initialisation unless its condition is ``initial()``.
+
+Three evaluation modes of the model's expressions: ``CONT`` (continuous time: conditions are
+the held symbols, ``pre(v) = v``), ``EVENT`` (conditions live, ``pre(d)`` the previous
+iteration) and ``PRE`` (the value of an expression before the event: held conditions, ``pre``
+values of discrete variables).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from ..errors import UnsupportedConstructError
+from .expressions import COMPARE, Array, _and, _elementwise, _if_else, _not, arr, scalars, to_number
+
+CONT, EVENT, PRE = "continuous", "event", "pre"
+PRE_PREFIX = "__pre__."
+SAMPLE_FUNCTION = "__rumoca_sample"
+
+# Kinds of held conditions (REL_KIND in model_data.h).
+STATE_EVENT, TIME_EVENT, DISCRETE_CHANGE, SAMPLE = 0, 1, 2, 3
+# Relational operators of event indicators (IND_OP in model_data.h): live = op(indicator, 0).
+OPS = ("Gt", "Ge", "Lt", "Le", "Eq", "Neq")
+
+
+@dataclass
+class Condition:
+    """One held condition: a relation ``lhs op rhs`` or a ``sample(start, interval)``."""
+
+    index: int
+    held: ca.SX  # its value between events (an input of the model functions)
+    live: ca.SX  # placeholder for its value at an event (substituted before solving)
+    where: str
+    text: str
+    op: str | None = None
+    lhs: Any = None  # held form: inner conditions as held symbols
+    rhs: Any = None
+    start: Any = None  # sample
+    interval: Any = None
+    kind: int = STATE_EVENT
+    indicator: ca.SX | None = None  # lhs - rhs in continuous time (states, inputs, time)
+    event_time: ca.SX | None = None  # time events: the instant, in parameters
+
+
+@dataclass
+class EventSystem:
+    """What the code generator needs for the events of a model (see the module docstring)."""
+
+    conditions: list[Condition]
+    discrete: ca.SX  # d: discrete variables (Integer, Boolean, discrete Real)
+    held: ca.SX  # r: held conditions
+    flags: ca.SX  # [initial(), due/firing flag of every condition]
+    x_new: ca.SX  # after one event iteration, in (t, x, u, p, cpx, flags)
+    d_new: ca.SX
+    r_new: ca.SX
+    indicators: ca.SX  # of the state-event conditions, in (t, x, u, p, cpx)
+    indicator_conditions: list[int] = field(default_factory=list)
+    event_times: ca.SX | None = None  # per condition: time event instant / sample start (p, cpx)
+    sample_intervals: ca.SX | None = None
+
+    @property
+    def n_indicators(self) -> int:
+        return len(self.indicator_conditions)
+
+
+class EventContext:
+    """Hooks of the expression evaluator for event constructs, and their registry."""
+
+    def __init__(self, sources, where, varying: list[ca.SX], env_lookup):
+        self.sources = sources
+        self._env = env_lookup  # name -> the translator's value (states, algebraics, d)
+        self._where = where  # node -> "File.mo:LINE"
+        self.mode = CONT
+        self.conditions: list[Condition] = []
+        self._keys: dict[tuple, int] = {}
+        self.initial = ca.SX.sym("initial()")
+        self.pre_env: dict[str, Array] = {}  # discrete variable -> its pre() symbols
+        self.condition_array: str | None = None  # rumoca's name of the condition array
+        self.condition_nodes: list[Any] = []  # f_c[k] right-hand sides
+        self._condition_values: dict[str, Array] = {}
+        self.evaluator = None
+        self._varying = varying  # symbols that make an expression time-varying
+        self._varying_names: set[str] | None = None
+
+    # -- registry ----------------------------------------------------------------------------
+    def is_varying(self, value: Any) -> bool:
+        if to_number(value) is not None or not isinstance(value, ca.SX):
+            return False
+        if self._varying_names is None:
+            self._varying_names = {s.name() for s in self._varying}
+        names = {s.name() for s in ca.symvar(value)}
+        return bool(names & self._varying_names) or any(n in names for n in self._held_names())
+
+    def _held_names(self) -> set[str]:
+        return {c.held.name() for c in self.conditions} | {c.live.name() for c in self.conditions}
+
+    def _new(self, key: tuple, node: Any, **kw) -> Condition:
+        index = len(self.conditions)
+        text = (self.sources.text(_span(node)) or "").strip() or key[0]
+        cond = Condition(index, ca.SX.sym(f"cond[{index + 1}]"), ca.SX.sym(f"live[{index + 1}]"),
+                         self._where(node), " ".join(text.split()), **kw)
+        self.conditions.append(cond)
+        self._keys[key] = index
+        self._varying_names = None
+        return cond
+
+    def _value(self, cond: Condition) -> ca.SX:
+        return cond.live if self.mode == EVENT else cond.held
+
+    def _held_form(self, value: Any) -> Any:
+        """An expression with the live placeholders of inner conditions replaced by their held
+        symbols (the form conditions are stored and compared in)."""
+        if not isinstance(value, ca.SX) or not self.conditions:
+            return value
+        live = ca.vertcat(*[c.live for c in self.conditions])
+        held = ca.vertcat(*[c.held for c in self.conditions])
+        return ca.substitute(value, live, held)
+
+    def relation(self, op: str, a: Any, b: Any, node: Any) -> Any:
+        """A relation on scalars where either side is time-varying: its held condition."""
+        a, b = self._held_form(a), self._held_form(b)
+        key = (op, str(a), str(b))
+        index = self._keys.get(key)
+        cond = self.conditions[index] if index is not None else self._new(key, node, op=op, lhs=a, rhs=b)
+        return self._value(cond)
+
+    def sample(self, start: Any, interval: Any, node: Any) -> Any:
+        for what, value in (("start", start), ("interval", interval)):
+            if self.is_varying(value):
+                raise UnsupportedConstructError(
+                    f"unsupported Modelica construct: sample() with a time-varying {what} ({self._where(node)})")
+        number = to_number(interval)
+        if number is not None and not number > 0:
+            raise UnsupportedConstructError(
+                f"unsupported Modelica construct: sample() with interval {number:g} <= 0 ({self._where(node)})")
+        key = ("sample", str(start), str(interval))
+        index = self._keys.get(key)
+        cond = self.conditions[index] if index is not None else self._new(
+            key, node, start=start, interval=interval, kind=SAMPLE)
+        return self._value(cond)
+
+    # -- evaluator hooks ---------------------------------------------------------------------
+    def compare(self, op: str, lhs: Array, rhs: Array, node: Any) -> Array:
+        fn = COMPARE[op]
+
+        def one(a, b):
+            if self.is_varying(a) or self.is_varying(b):
+                return self.relation(op, a, b, node)
+            return fn(a, b)
+
+        return _elementwise(one, lhs, rhs)
+
+    def extremum(self, name: str, a: Any, b: Any, node: Any) -> Any:
+        """max(a, b) / min(a, b) of time-varying values: an event at a == b."""
+        if not (self.is_varying(a) or self.is_varying(b)):
+            return None
+        above = self.relation("Gt", a, b, node)
+        return _if_else(above, a, b) if name == "Max" else _if_else(above, b, a)
+
+    def builtin(self, name: str, args: list, scope, node: Any) -> Array | None:
+        """Pre, Edge, Change, Initial, Terminal, Sample; None for other builtins."""
+        ev = self.evaluator
+        if name == "Initial":
+            return arr(0.0 if self.mode == CONT else self.initial)
+        if name == "Terminal":
+            return arr(0.0)
+        if name == "Sample":
+            if len(args) != 2:
+                raise UnsupportedConstructError(
+                    f"unsupported Modelica construct: sample() with {len(args)} arguments (clocks) "
+                    f"({self._where(node)})")
+            return arr(self.sample(ev.scalar(args[0], scope), ev.scalar(args[1], scope), node))
+        if name not in ("Pre", "Edge", "Change"):
+            return None
+        value = ev.eval(args[0], scope)
+        before = self.pre(args[0], scope)
+        if name == "Pre":
+            return before
+        if name == "Edge":
+            return _elementwise(lambda a, b: _and(a, _not(b)), value, before)
+        return _elementwise(COMPARE["Neq"], value, before)
+
+    def pre(self, node: Any, scope) -> Array:
+        """The value of an expression before the event (its value itself in continuous time)."""
+        if self.mode == CONT:
+            return self.evaluator.eval(node, scope)
+        saved, self.mode = self.mode, PRE
+        try:
+            return self.evaluator.eval(node, scope)
+        finally:
+            self.mode = saved
+
+    def lookup(self, name: str) -> Array | None:
+        """Names whose value depends on the mode: ``__pre__.v``, the condition array, and
+        discrete variables inside pre()."""
+        if name.startswith(PRE_PREFIX):
+            base = name[len(PRE_PREFIX):]
+            if base == self.condition_array:
+                return self._conditions_pre()
+            if self.mode == CONT:
+                return self._env(base)
+            return self.pre_env.get(base, self._env(base))
+        if name == self.condition_array:
+            return self._conditions(self.mode)
+        if self.mode == PRE and name in self.pre_env:
+            return self.pre_env[name]
+        return None
+
+    # -- rumoca's condition array -------------------------------------------------------------
+    def _conditions(self, mode: str) -> Array:
+        if mode in self._condition_values:
+            return self._condition_values[mode]
+        saved, self.mode = self.mode, mode
+        try:
+            values = np.empty(len(self.condition_nodes), dtype=object)
+            for k in _dependency_order(self.condition_nodes, self.condition_array):
+                self._condition_values[mode] = values  # references to earlier entries
+                values[k] = scalars(self.evaluator.eval(self.condition_nodes[k]))[0]
+            self._condition_values[mode] = values
+            return values
+        finally:
+            self.mode = saved
+
+    def _conditions_pre(self) -> Array:
+        if self.mode == CONT:
+            return self._conditions(CONT)
+        before = self._conditions(PRE)
+        if self.mode == PRE:
+            return before
+        # At initialisation a when-clause does not fire: pre(c) is taken equal to c.
+        live = self._conditions(EVENT)
+        return _elementwise(lambda now, old: _if_else(self.initial, now, old), live, before)
+
+    def reset_mode_cache(self) -> None:
+        self._condition_values.clear()
+
+
+def _dependency_order(nodes: list, array: str | None) -> list[int]:
+    """Indices of the condition array in an order where every entry comes after the entries
+    it reads."""
+    deps = []
+    for node in nodes:
+        found = set()
+        stack = [node]
+        while stack:
+            item = stack.pop()
+            if isinstance(item, dict):
+                ref = item.get("VarRef")
+                if isinstance(ref, dict):
+                    name = ref.get("name")
+                    name = name.get("name") if isinstance(name, dict) else name
+                    if name in (array, PRE_PREFIX + str(array)):
+                        for sub in ref.get("subscripts") or []:
+                            if isinstance(sub, dict) and "Index" in sub and name == array:
+                                found.add(int(sub["Index"]["value"]) - 1)
+                stack.extend(v for v in item.values() if isinstance(v, (dict, list)))
+            elif isinstance(item, list):
+                stack.extend(item)
+        deps.append(found)
+    order: list[int] = []
+    state = [0] * len(nodes)
+
+    def visit(k: int) -> None:
+        if state[k] == 2:
+            return
+        if state[k] == 1:
+            raise UnsupportedConstructError("unsupported Modelica construct: conditions that depend on each other")
+        state[k] = 1
+        for j in sorted(deps[k]):
+            if 0 <= j < len(nodes):
+                visit(j)
+        state[k] = 2
+        order.append(k)
+
+    for k in range(len(nodes)):
+        visit(k)
+    return order
+
+
+def _span(node: Any):
+    from .expressions import _find_span
+
+    return _find_span(node)
+
+
+def classify(conditions: list[Condition], cont_values: ca.SX, cont_solution: ca.SX, t: ca.SX,
+             continuous: ca.SX, discrete: ca.SX, pre: ca.SX) -> None:
+    """Kind, indicator and event instant of every relation, from its continuous-time form
+    (``cont_values``: the unknowns of the continuous system; ``cont_solution``: their solution)."""
+    for cond in conditions:
+        if cond.kind == SAMPLE:
+            cond.event_time = ca.SX(cond.start)
+            continue
+        g = ca.SX(cond.lhs) - ca.SX(cond.rhs)
+        if cont_values.numel():
+            g = ca.substitute(g, cont_values, cont_solution)
+        if pre.numel():
+            g = ca.substitute(g, pre, discrete)
+        if continuous.numel() and ca.depends_on(g, continuous):
+            cond.kind, cond.indicator = STATE_EVENT, g
+            continue
+        if not ca.depends_on(g, t):
+            cond.kind = DISCRETE_CHANGE
+            continue
+        slope = ca.jacobian(g, t)
+        others = ca.vertcat(discrete, *[c.held for c in conditions]) if discrete.numel() or conditions else None
+        if ca.depends_on(slope, t) or (others is not None and ca.depends_on(g, others)) or cond.op in ("Eq", "Neq"):
+            cond.kind, cond.indicator = STATE_EVENT, g  # e.g. sin(time) > 0: located like a state event
+            continue
+        cond.kind = TIME_EVENT
+        cond.event_time = ca.substitute(t - g / slope, t, ca.SX(0))
+        cond.indicator = g
+
+
+def live_values(conditions: list[Condition], flags: ca.SX, t: ca.SX) -> list[ca.SX]:
+    """The value of every condition at an event, in the symbols of the event system (inner
+    conditions live too). ``flags[1 + k]``: time event k is due now / sample k fires now."""
+    out: list[ca.SX] = []
+    held = [c.held for c in conditions]
+    for cond in conditions:
+        due = flags[1 + cond.index]
+        if cond.kind == SAMPLE:
+            out.append(due)
+            continue
+        lhs, rhs = ca.SX(cond.lhs), ca.SX(cond.rhs)
+        if out:
+            prior = ca.vertcat(*held[:len(out)])
+            lhs = ca.substitute(lhs, prior, ca.vertcat(*out))
+            rhs = ca.substitute(rhs, prior, ca.vertcat(*out))
+        value = COMPARE[cond.op](lhs, rhs)
+        if cond.kind == TIME_EVENT:
+            # at its instant a time relation takes the value it has just after it
+            value = ca.if_else(due, _right_limit(cond, t), value)
+        out.append(ca.SX(value))
+    return out
+
+
+def _right_limit(cond: Condition, t: ca.SX) -> ca.SX:
+    slope = ca.jacobian(cond.indicator, t)
+    if cond.op in ("Gt", "Ge"):
+        return ca.SX(slope > 0)
+    if cond.op in ("Lt", "Le"):
+        return ca.SX(slope < 0)
+    return ca.SX(1.0 if cond.op == "Neq" else 0.0)
+
+
+# -- the event system of a translated model ------------------------------------------------
+REINIT_ORIGIN = "guarded reinit("
+WHEN_ORIGIN = "guarded when"
+
+
+def declare_discrete(tr, entries: dict[str, dict]) -> tuple[list, list]:
+    """Discrete variables of rumoca's ``z`` and ``m`` (but its condition array): their FMI
+    variables, symbols and pre() symbols. Returns (symbols, pre symbols)."""
+    from .translate import DISCRETE, ScalarVariable, _broadcast, _dims, _num, _scalar_names
+
+    syms, pres = [], []
+    connectors = set(tr.front.flat.get("top_level_connectors") or [])
+    for name, entry in entries.items():
+        dims = _dims(entry)
+        vtype = tr.types.get(name, "Real")
+        if vtype == "String":
+            raise UnsupportedConstructError(
+                f"unsupported Modelica construct: String variable {name} ({tr.where(entry)})")
+        start = tr._start_eval.eval(entry["start"]) if entry.get("start") is not None else arr(0.0)
+        start = _broadcast(start, dims, name, tr.where(entry))
+        top_level = "." not in name or name.split(".")[0].split("[")[0] in connectors
+        here, before = [], []
+        for n, s in zip(_scalar_names(name, dims), scalars(start)):
+            value = to_number(s)
+            if value is None:
+                value = tr._default_value(s, f"start value of {n} ({tr.where(entry)})")
+            tr.variables.append(ScalarVariable(
+                n, DISCRETE, type=vtype if vtype in ("Integer", "Boolean") else "Real", unit=entry.get("unit"),
+                description=entry.get("description"), start=value, index=len(syms),
+                min=_num(entry.get("min")), max=_num(entry.get("max")),
+                is_output=entry.get("causality") == "output" and top_level))
+            here.append(ca.SX.sym(n))
+            before.append(ca.SX.sym(f"pre({n})"))
+        syms += here
+        pres += before
+        tr.env[name] = np.array(here, dtype=object).reshape(dims) if dims else arr(here[0])
+        tr.events.pre_env[name] = np.array(before, dtype=object).reshape(dims) if dims else arr(before[0])
+    return syms, pres
+
+
+def check_discrete_equations(tr, entries: list) -> None:
+    """A discrete variable given by an equation (not a when-clause) must only change at events:
+    its right-hand side in continuous time may not read states, inputs or time directly
+    (``b = noEvent(x > 0.5)`` would change between events)."""
+    continuous = ca.vertcat(tr.t, *tr.x_syms, *tr.u_syms, *tr.xd_syms, *tr.z_syms)
+    for eq in entries:
+        if str(eq.get("origin", "")).startswith((WHEN_ORIGIN, REINIT_ORIGIN)) or not eq.get("lhs"):
+            continue
+        target = eq["lhs"].get("name") if isinstance(eq["lhs"], dict) else eq["lhs"]
+        value = tr._eval.eval(eq["rhs"])
+        if any(isinstance(v, ca.SX) and ca.depends_on(v, continuous) for v in scalars(value)):
+            base = str(target).split("[")[0]
+            raise UnsupportedConstructError(
+                f"unsupported Modelica construct: {tr.types.get(base, 'discrete')} variable {target} is given "
+                f"`{(tr.sources.text(_span(eq['rhs'])) or '').strip()}`, which changes between events "
+                f"(noEvent() or a function of continuous variables) ({tr._eval.where(eq['rhs'])})")
+
+
+def build_event_system(tr, cont_unknowns: list, cont_solution: list) -> EventSystem | None:
+    """Evaluate the model in event mode, solve it for the discrete variables, and collect
+    conditions, indicators and time events. None for a model without events."""
+    from . import blt
+
+    ctx = tr.events
+    dae = tr.dae
+    discrete = list(tr.d_syms)
+    if not ctx.conditions and not discrete and not (dae.get("f_z") or dae.get("f_m")):
+        return None
+    check_discrete_equations(tr, (dae.get("f_z") or []) + (dae.get("f_m") or []))
+    ctx.mode = EVENT
+    ctx.reset_mode_cache()
+    try:
+        equations = tr._equations(dae.get("f_x") or [], dae.get("structured_equations") or [], tr._eval)
+        reinits: list[tuple[int, Any]] = []
+        for eq in (dae.get("f_z") or []) + (dae.get("f_m") or []):
+            if str(eq.get("origin", "")).startswith(REINIT_ORIGIN):
+                reinits += _reinit(tr, eq)
+            else:
+                equations += tr._scalar_equations(eq, tr._eval)
+    finally:
+        ctx.mode = CONT
+        ctx.reset_mode_cache()
+    conditions = ctx.conditions
+    cont_values = _vec(cont_unknowns)
+    classify(conditions, cont_values, _vec(cont_solution), tr.t, _vec(tr.x_syms + tr.u_syms),
+             _vec(discrete), _vec(tr.pre_syms))
+    flags = _vec([ctx.initial] + [ca.SX.sym(f"due[{c.index + 1}]") for c in conditions])
+    live = live_values(conditions, flags, tr.t)
+    placeholders = _vec([c.live for c in conditions])
+    if conditions:
+        live_vec = _vec(live)
+        equations = [blt.Equation(ca.substitute(e.residual, placeholders, live_vec), e.origin, e.where)
+                     for e in equations]
+    unknowns = tr.xd_syms + tr.z_syms + discrete
+    names = [v.name for v in tr.variables if v.role == "derivative"] + \
+        [v.name for v in tr.variables if v.role in ("algebraic", "output")] + \
+        [v.name for v in tr.variables if v.role == "discrete"]
+    solution = blt.solve(equations, unknowns, names, "the event equations")
+    known = _vec(unknowns)
+    values = _vec(solution)
+
+    def solved(expr: Any) -> ca.SX:
+        expr = ca.SX(expr)
+        if conditions:
+            expr = ca.substitute(expr, placeholders, _vec(live))
+        return ca.substitute(expr, known, values) if known.numel() else expr
+
+    x_new = list(tr.x_syms)
+    for k, value in reinits:
+        x_new[k] = x_new[k] + (solved(value) - tr.x_syms[k])
+    # Solved, the event system reads pre(d) only: the d argument of cr_event.
+    pre, now = _vec(tr.pre_syms), _vec(discrete)
+
+    def as_input(items: list) -> ca.SX:
+        vector = _vec(items)
+        return ca.substitute(vector, pre, now) if pre.numel() and vector.numel() else vector
+
+    indicators = [c for c in conditions if c.kind == STATE_EVENT]
+    times = [c.event_time if c.kind in (TIME_EVENT, SAMPLE) else ca.SX(np.nan) for c in conditions]
+    intervals = [ca.SX(c.interval) if c.kind == SAMPLE else ca.SX(0) for c in conditions]
+    return EventSystem(
+        conditions=conditions,
+        discrete=now,
+        held=_vec([c.held for c in conditions]),
+        flags=flags,
+        x_new=as_input(x_new),
+        d_new=as_input([solution[len(tr.xd_syms) + len(tr.z_syms) + i] for i in range(len(discrete))]),
+        r_new=as_input([solved(v) for v in live]),
+        indicators=_vec([ca.substitute(c.indicator, cont_values, _vec(cont_solution))
+                         if cont_values.numel() else c.indicator for c in indicators]),
+        indicator_conditions=[c.index for c in indicators],
+        event_times=_vec(times),
+        sample_intervals=_vec(intervals),
+    )
+
+
+def _reinit(tr, eq: dict) -> list[tuple[int, Any]]:
+    """``reinit(x, e)`` as rumoca lowers it: ``x = if guard then e else x``; (state index, value)."""
+    target = eq["lhs"].get("name") if isinstance(eq["lhs"], dict) else eq["lhs"]
+    state = tr._lookup_scalarised(target, tr._eval, eq)
+    value = tr._eval.eval(eq["rhs"])
+    index = {s.name(): i for i, s in enumerate(tr.x_syms)}
+    out = []
+    for s, v in zip(scalars(state), scalars(value)):
+        if not (isinstance(s, ca.SX) and s.is_symbolic() and s.name() in index):
+            raise UnsupportedConstructError(
+                f"unsupported Modelica construct: reinit() of {target}, which is not a state "
+                f"({tr._eval.where(eq['rhs'])})")
+        out.append((index[s.name()], v))
+    return out
+
+
+def _vec(items: list) -> ca.SX:
+    if not items:
+        return ca.SX(0, 1)
+    return ca.SX(ca.vertcat(*items))
