@@ -13,21 +13,6 @@ from cablerobots.errors import ExportError, InputError, UnsupportedConstructErro
 
 # name -> (source, error class, words the message must name, line of the construct)
 CASES = {
-    "Event": ("""model Event
-  Real x(start = 0, fixed = true);
-equation
-  der(x) = if time > 1 then 1 else 0;
-end Event;
-""", UnsupportedConstructError, r"event-generating relation `time > 1`", 4),
-    "WhenClause": ("""model WhenClause
-  Real x(start = 1, fixed = true);
-equation
-  der(x) = -x;
-  when x < 0.5 then
-    reinit(x, 1);
-  end when;
-end WhenClause;
-""", UnsupportedConstructError, r"when-clause `when x < 0.5`", 5),
     "DerNonState": ("""model DerNonState
   Real x(start = 1, fixed = true);
   Real y;
@@ -38,13 +23,6 @@ equation
   z = der(y);
 end DerNonState;
 """, UnsupportedConstructError, r"der\(\) of a non-state", 7),
-    "PreOperator": ("""model PreOperator
-  Real x(start = 1, fixed = true);
-  discrete Real d(start = 0);
-equation
-  der(x) = -x + pre(d);
-end PreOperator;
-""", UnsupportedConstructError, r"pre\(\)", 5),
     "NonlinearLoop": ("""model NonlinearLoop
   Real x(start = 1, fixed = true);
   Real a;
@@ -81,7 +59,7 @@ equation
   der(x) = -x;
   k = integer(3*x);
 end IntegerVariable;
-""", UnsupportedConstructError, r"time-varying Integer variable \(k", 3),
+""", UnsupportedConstructError, r"integer\(\) of a time-varying argument", 6),
     "BooleanVariable": ("""model BooleanVariable
   Real x(start = 1, fixed = true);
   Boolean b;
@@ -89,7 +67,18 @@ equation
   der(x) = -x;
   b = noEvent(x > 0.5);
 end BooleanVariable;
-""", UnsupportedConstructError, r"time-varying Boolean variable \(b", 3),
+""", UnsupportedConstructError, r"Boolean variable b is given a value that changes between events", 6),
+    "WhenStatement": ("""model WhenStatement
+  Real x(start = 1, fixed = true);
+  discrete Real y(start = 0);
+equation
+  der(x) = -x;
+algorithm
+  when x < 0.5 then
+    y := time;
+  end when;
+end WhenStatement;
+""", UnsupportedConstructError, r"when-statement in an algorithm section", 7),
     "SkippedOutput": ("""model SkippedOutput
   function f
     input Real x;
@@ -184,7 +173,7 @@ def _cli(*args: str) -> subprocess.CompletedProcess:
                           timeout=120, check=False)
 
 
-@pytest.mark.parametrize("name", ["Event", "SyntaxError", "NonlinearLoop"])
+@pytest.mark.parametrize("name", ["DelayOperator", "SyntaxError", "NonlinearLoop"])
 def test_cli_export_of_unsupported_model_fails_with_one_line_and_no_fmu(tmp_path, name):
     source, _, _, line = CASES[name]
     library = tmp_path / f"{name}.mo"

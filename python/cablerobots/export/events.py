@@ -339,7 +339,8 @@ def classify(conditions: list[Condition], cont_values: ca.SX, cont_solution: ca.
 
 def live_values(conditions: list[Condition], flags: ca.SX, t: ca.SX) -> list[ca.SX]:
     """The value of every condition at an event, in the symbols of the event system (inner
-    conditions live too). ``flags[1 + k]``: time event k is due now / sample k fires now."""
+    conditions live too). ``flags[1 + k]``: time event k is due now / sample k fires now /
+    state event k reached its crossing exactly (1: true, 2: false past it)."""
     out: list[ca.SX] = []
     held = [c.held for c in conditions]
     for cond in conditions:
@@ -353,6 +354,10 @@ def live_values(conditions: list[Condition], flags: ca.SX, t: ca.SX) -> list[ca.
             lhs = ca.substitute(lhs, prior, ca.vertcat(*out))
             rhs = ca.substitute(rhs, prior, ca.vertcat(*out))
         value = COMPARE[cond.op](lhs, rhs)
+        if cond.kind == STATE_EVENT:
+            # flag 1/2: the indicator reached exactly zero from the held side (a master's root
+            # finder may stop there): the relation takes the value past the crossing, true/false
+            value = ca.if_else(due == 1, 1, ca.if_else(due == 2, 0, value))
         if cond.kind == TIME_EVENT:
             # at its instant a time relation takes the value it has just after it
             value = ca.if_else(due, _right_limit(cond, t), value)
@@ -423,8 +428,8 @@ def check_discrete_equations(tr, entries: list) -> None:
             base = str(target).split("[")[0]
             raise UnsupportedConstructError(
                 f"unsupported Modelica construct: {tr.types.get(base, 'discrete')} variable {target} is given "
-                f"`{(tr.sources.text(_span(eq['rhs'])) or '').strip()}`, which changes between events "
-                f"(noEvent() or a function of continuous variables) ({tr._eval.where(eq['rhs'])})")
+                "a value that changes between events (noEvent() or a function of continuous variables) "
+                f"({tr._eval.where(eq['rhs'])})")
 
 
 def build_event_system(tr, cont_unknowns: list, cont_solution: list) -> EventSystem | None:

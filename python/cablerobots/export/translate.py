@@ -185,11 +185,29 @@ class Translator:
             target = fc[0].get("lhs")
             name = target.get("name") if isinstance(target, dict) else str(target)
             self.events.condition_array = name.split("[")[0]
-            self.events.condition_nodes = [eq["rhs"] for eq in fc]
+            self.events.condition_nodes = [self._when_condition(eq) or eq["rhs"] for eq in fc]
         entries = {**(self.dae.get("z") or {}), **(self.dae.get("m") or {})}
         entries.pop(self.events.condition_array, None)
         self.d_syms, self.pre_syms = events.declare_discrete(self, entries)
         self.events._varying += self.d_syms + self.pre_syms
+
+    def _when_condition(self, condition: dict) -> dict | None:
+        """The when-clause condition (as written, from the flat model) that an entry of rumoca's
+        condition array stands for: rumoca 0.9.13 lowers ``edge(b)`` of a Boolean defined by an
+        equation to ``expr and not expr``, losing the pre(). Matched by source position."""
+        if not hasattr(self, "_when_conditions"):
+            from .expressions import _find_span
+
+            self._when_conditions = {}
+            for clause in self.front.flat.get("when_clauses") or []:
+                cond = clause.get("condition") or {}
+                for item in cond["Array"]["elements"] if "Array" in cond else [cond]:
+                    span = _find_span(item)
+                    if span:
+                        self._when_conditions[(span.get("source"), span["start"])] = item
+        target = condition.get("lhs") or {}
+        span = (target.get("component_ref") or {}).get("span") if isinstance(target, dict) else None
+        return self._when_conditions.get((span.get("source"), span["start"])) if span else None
 
     def _where_node(self, node: Any) -> str:
         from .expressions import _find_name, _find_span
@@ -208,8 +226,8 @@ class Translator:
                     f"unsupported Modelica construct: {UNSUPPORTED_BUILTINS[name]} "
                     f"({self.sources.locate(_span_of(node))})")
         dae = self.dae
-        for key, what in (("synthetic_root_conditions", "event conditions rumoca synthesised"),
-                          ("triggered_conditions", "clocked (synchronous) conditions"),
+        # (rumoca's synthetic_root_conditions come from abs(), which generates no events)
+        for key, what in (("triggered_conditions", "clocked (synchronous) conditions"),
                           ("intervals", "clock intervals"), ("timings", "clocked partitions")):
             if dae.get(key):
                 raise UnsupportedConstructError(f"unsupported Modelica construct: {what} ({self.front.model})")
@@ -221,9 +239,11 @@ class Translator:
                 f"unsupported Modelica construct: event action {next(iter(kind), '?') if isinstance(kind, dict) else kind} "
                 f"({action.get('origin', '?')})"
             )
-        if flat.get("initial_algorithms") or any(_walk_when(a) for a in flat.get("algorithms") or []):
-            raise UnsupportedConstructError(
-                f"unsupported Modelica construct: when-statement in an algorithm section ({self.front.model})")
+        for node in _walk(flat.get("algorithms") or [], flat.get("initial_algorithms") or []):
+            if isinstance(node.get("When"), dict):
+                raise UnsupportedConstructError(
+                    "unsupported Modelica construct: when-statement in an algorithm section (write it as a "
+                    f"when-equation) ({self.sources.locate(_span_of(node))})")
 
     # -- parameters ------------------------------------------------------------------------
     def _declare_parameters(self) -> None:
@@ -804,11 +824,6 @@ def _eval_source_expression(text: str, lookup) -> Array:
         raise ValueError(ast.dump(node))
 
     return ev(tree.body)
-
-
-def _walk_when(algorithm: Any) -> bool:
-    """Whether an algorithm section holds a when-statement."""
-    return any("When" in node for node in _walk(algorithm))
 
 
 def _walk(*roots: Any):

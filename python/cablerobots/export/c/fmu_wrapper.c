@@ -63,6 +63,7 @@ typedef struct {
     double t_event[DIM(NREL)];  /* time event instant or first sample, per condition (NaN: none) */
     double interval[DIM(NREL)]; /* sample interval (0: not a sample) */
     double n_sample[DIM(NREL)]; /* samples fired: the next one is at t_event + n_sample*interval */
+    double side[DIM(NIND)];     /* sign of each event indicator at the last event (0: none yet) */
     int x_changed;              /* the last event instant changed the states (reinit) */
 } EventState;
 
@@ -858,6 +859,40 @@ static double ev_next_time(const Model *m, int *defined) {
     return next;
 }
 
+static int ev_crossed(Model *m, double t, const double *x, double *g);
+
+/* Relation op of event indicator k at the value g. */
+static int ev_relation(int k, double g) {
+    switch (IND_OP[k]) {
+    case 0: return g > 0;
+    case 1: return g >= 0;
+    case 2: return g < 0;
+    case 3: return g <= 0;
+    case 4: return g == 0;
+    default: return g != 0;
+    }
+}
+
+/* State relations whose indicator is exactly zero at this instant, having been strictly on the
+ * held side at the last event (a master's root finder stopped on the zero): flag 1/2 makes the
+ * relation true/false, its value past the crossing (see events.live_values). At the end of the
+ * instant (after = 1), the side of every indicator is remembered. */
+static int ev_exact_zeros(Model *m, double *flags, int after) {
+    double g[DIM(NIND)];
+    int k;
+    if (NIND == 0) return 0;
+    if (ev_crossed(m, m->time, m->R + OFF_X, g) < 0) return 1;
+    for (k = 0; k < NIND; k++) {
+        int held = m->R[OFF_R + IND_REL[k]] != 0.0;
+        if (after) {
+            if (g[k] != 0) m->ev.side[k] = g[k] > 0 ? 1.0 : -1.0;
+        } else if (g[k] == 0 && m->ev.side[k] != 0 && ev_relation(k, 0.0) == held) {
+            flags[1 + IND_REL[k]] = held ? 2.0 : 1.0;
+        }
+    }
+    return 0;
+}
+
 /* One event instant at m->time: event iterations until the states, the discrete variables and
  * the conditions no longer change. */
 static fmi2Status ev_iterate(Model *m, int init) {
@@ -865,6 +900,7 @@ static fmi2Status ev_iterate(Model *m, int init) {
     double *out[3] = {xn, dn, rn};
     int iteration, i, changed = 1;
     ev_flags(m, init, flags);
+    if (ev_exact_zeros(m, flags, 0)) return fail(m, "%s", "evaluating the event indicators failed");
     m->ev.x_changed = 0;
     for (iteration = 0; changed && iteration < EV_MAX_ITERATIONS; iteration++) {
         const double *in[6] = {&m->time, PTR(OFF_X, NX), PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCPX), flags};
@@ -896,6 +932,7 @@ static fmi2Status ev_iterate(Model *m, int init) {
             m->ev.n_sample[i] += 1.0;
             m->R[OFF_R + i] = 0.0;
         }
+    if (ev_exact_zeros(m, flags, 1)) return fail(m, "%s", "evaluating the event indicators failed");
     return fmi2OK;
 }
 
@@ -913,6 +950,7 @@ static fmi2Status ev_initialize(Model *m) {
         for (k = 0; k < NREL; k++) m->R[OFF_R + k] = 0.0;
         if (call(m, cr_tev, 2, in, 2, out_t)) return fail(m, "%s", "evaluating the time events failed");
     }
+    for (k = 0; k < NIND; k++) m->ev.side[k] = 0.0;
     for (k = 0; k < NREL; k++) {
         m->ev.n_sample[k] = 0.0;
         if (REL_KIND[k] != REL_SAMPLE) continue;
@@ -947,18 +985,8 @@ static int ev_crossed(Model *m, double t, const double *x, double *g) {
     int k, crossed = 0;
     inputs_at(m, t);
     if (call(m, cr_ind, 5, in, 1, out)) return -1;
-    for (k = 0; k < NIND; k++) {
-        int live;
-        switch (IND_OP[k]) {
-        case 0: live = g[k] > 0; break;
-        case 1: live = g[k] >= 0; break;
-        case 2: live = g[k] < 0; break;
-        case 3: live = g[k] <= 0; break;
-        case 4: live = g[k] == 0; break;
-        default: live = g[k] != 0; break;
-        }
-        if (live != (m->R[OFF_R + IND_REL[k]] != 0.0)) crossed = 1;
-    }
+    for (k = 0; k < NIND; k++)
+        if (ev_relation(k, g[k]) != (m->R[OFF_R + IND_REL[k]] != 0.0)) crossed = 1;
     return crossed;
 #else
     (void)m;
