@@ -214,7 +214,7 @@ class Translator:
 
         return self.sources.locate(_find_span(node), _find_name(node))
 
-    # -- event constructs without support -------------------------------------------------- -----------------------------------------------------------
+    # -- event constructs without support --------------------------------------------------
     def _refuse_events(self) -> None:
         """Event constructs the builtin backend does not handle (the others: events.py)."""
         flat = self.front.flat
@@ -235,10 +235,9 @@ class Translator:
             kind = action.get("kind") or {}
             if isinstance(kind, dict) and "Assert" in kind:
                 continue  # asserts are taken from the flat model, where they are intact
+            what = next(iter(kind), "?") if isinstance(kind, dict) else kind
             raise UnsupportedConstructError(
-                f"unsupported Modelica construct: event action {next(iter(kind), '?') if isinstance(kind, dict) else kind} "
-                f"({action.get('origin', '?')})"
-            )
+                f"unsupported Modelica construct: event action {what} ({action.get('origin', '?')})")
         for node in _walk(flat.get("algorithms") or [], flat.get("initial_algorithms") or []):
             if isinstance(node.get("When"), dict):
                 raise UnsupportedConstructError(
