@@ -9,8 +9,11 @@ ones. The models are in ``tests/models`` (exported once per session, see ``conft
 
 from __future__ import annotations
 
+import importlib.util
 import math
+import shutil
 import zipfile
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -218,3 +221,49 @@ def test_time_events_edge_change_initial_and_pre(models, mode):
     assert end["xAtHigh"] == pytest.approx(0.1, abs=1e-6)
     late = r["late"].to_numpy()[_away_from(t, np.array([0.75]), 1e-9)]
     assert np.array_equal(late, (t[_away_from(t, np.array([0.75]), 1e-9)] >= 0.75).astype(float))
+
+
+# -- third-party event models: their discrete signals -------------------------------------------
+EXTERNAL = Path(__file__).parent / "external"
+
+
+def _discrete_cases() -> list[Path]:
+    """Corpus folders (tests/external, layout in its README) whose case.py lists DISCRETE
+    signals: piecewise constant, they jump at the events, so they are compared away from them
+    (the continuous OUTPUTS are compared by the corpus test)."""
+    return sorted(p for p in EXTERNAL.glob("*/case.py") if "DISCRETE" in p.read_text())
+
+
+def _load_case(path: Path):
+    spec = importlib.util.spec_from_file_location(f"event_case_{path.parent.name}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize("case_file", _discrete_cases(), ids=lambda p: p.parent.name)
+def test_external_event_model_discrete_signals_match_their_reference(case_file, tmp_path):
+    from cablerobots.export import export_fmu
+    from cablerobots.fmu import simulate
+
+    case = _load_case(case_file)
+    name = case_file.parent.name
+    source = tmp_path / "src" / f"{name}.mo"
+    source.parent.mkdir()
+    shutil.copy2(case_file.parent / f"{name}.mo", source)
+    fmu = export_fmu(source, case.MODEL, tmp_path / "out", backend="builtin")
+    interval = getattr(case, "INTERVAL", case.STOP_TIME / 200)
+    for mode, rtol in (("me", 1e-9), ("cs", 1e-8)):
+        r = simulate(fmu, mode, stop_time=case.STOP_TIME, outputs=case.OUTPUTS + case.DISCRETE,
+                     output_interval=interval, relative_tolerance=rtol)
+        t = r["time"].to_numpy()
+        expected = case.reference(t)
+        # rows at an event (ME records both sides of it) and just around it
+        at_event = np.zeros(len(t), dtype=bool)
+        for signal in case.DISCRETE:
+            jumps = np.flatnonzero(np.diff(expected[signal]) != 0)
+            at_event |= ~_away_from(t, np.concatenate([t[jumps], t[jumps + 1]]), 1e-9)
+        at_event |= np.concatenate([[False], np.diff(t) == 0]) | np.concatenate([np.diff(t) == 0, [False]])
+        for signal in case.OUTPUTS + case.DISCRETE:
+            rows = ~at_event if signal in case.DISCRETE else np.ones(len(t), dtype=bool)
+            assert_close(r[signal].to_numpy()[rows], expected[signal][rows], 1e-4, f"{name} {mode} {signal}")

@@ -192,7 +192,8 @@ def model_functions(model: OdeModel) -> tuple[list[ca.Function], JacobianColorin
 
 def _event_functions(model: OdeModel) -> list[ca.Function]:
     """cr_event (one event iteration), cr_ind (event indicators), cr_tev (time event instants and
-    sample intervals); see fmu_wrapper.c. None for a model without events."""
+    sample intervals), cr_dinit (discrete variables after the initial equations); see
+    fmu_wrapper.c. None for a model without events."""
     ev = model.events
     if ev is None:
         return []
@@ -202,6 +203,7 @@ def _event_functions(model: OdeModel) -> list[ca.Function]:
         ca.Function("cr_event", [t, x, u, p, cp, ev.flags], [dense(ev.x_new), dense(ev.d_new), dense(ev.r_new)]),
         ca.Function("cr_ind", [t, x, u, p, cp], [dense(ev.indicators)]),
         ca.Function("cr_tev", [p, cp], [dense(ev.event_times), dense(ev.sample_intervals)]),
+        ca.Function("cr_dinit", [t, u, p, cp, model.xs], [dense(ev.d_init)]),
     ]
 
 

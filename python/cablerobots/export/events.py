@@ -82,6 +82,7 @@ class EventSystem:
     indicator_conditions: list[int] = field(default_factory=list)
     event_times: ca.SX | None = None  # per condition: time event instant / sample start (p, cpx)
     sample_intervals: ca.SX | None = None
+    d_init: ca.SX | None = None  # d after the initial equations, in (t, u, p, cpx, xs) like x0
 
     @property
     def n_indicators(self) -> int:
@@ -183,12 +184,10 @@ class EventContext:
         return _if_else(above, a, b) if name == "Max" else _if_else(above, b, a)
 
     def builtin(self, name: str, args: list, scope, node: Any) -> Array | None:
-        """Pre, Edge, Change, Initial, Terminal, Sample; None for other builtins."""
+        """Pre, Edge, Change, Initial, Sample; None for other builtins."""
         ev = self.evaluator
         if name == "Initial":
             return arr(0.0 if self.mode == CONT else self.initial)
-        if name == "Terminal":
-            return arr(0.0)
         if name == "Sample":
             if len(args) != 2:
                 raise UnsupportedConstructError(
@@ -432,6 +431,15 @@ def check_discrete_equations(tr, entries: list) -> None:
                 f"({tr._eval.where(eq['rhs'])})")
 
 
+def initial_discrete(discrete: list[ca.SX], equations: list) -> list[ca.SX]:
+    """The discrete variables that initial equations fix (``initial equation heat = false``):
+    unknowns of the initialisation problem (pre(v) = v there)."""
+    if not discrete:
+        return []
+    names = {s.name() for e in equations for s in ca.symvar(e.residual)}
+    return [d for d in discrete if d.name() in names]
+
+
 def build_event_system(tr, cont_unknowns: list, cont_solution: list) -> EventSystem | None:
     """Evaluate the model in event mode, solve it for the discrete variables, and collect
     conditions, indicators and time events. None for a model without events."""
@@ -507,6 +515,7 @@ def build_event_system(tr, cont_unknowns: list, cont_solution: list) -> EventSys
         indicator_conditions=[c.index for c in indicators],
         event_times=_vec(times),
         sample_intervals=_vec(intervals),
+        d_init=_vec([tr.discrete_init.get(d.name(), d) for d in discrete]),
     )
 
 

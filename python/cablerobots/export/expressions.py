@@ -117,7 +117,7 @@ EVENT_FUNCTIONS = {
 }
 
 # Builtins of events, evaluated by the event context (events.py) where the translator has one.
-EVENT_BUILTINS = {"Pre", "Edge", "Change", "Initial", "Terminal", "Sample"}
+EVENT_BUILTINS = {"Pre", "Edge", "Change", "Initial", "Sample"}
 
 UNSUPPORTED_BUILTINS = {
     "Pre": "pre() (discrete-time variables)",

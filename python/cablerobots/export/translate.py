@@ -126,6 +126,7 @@ class Translator:
         self.events: events.EventContext | None = None
         self.d_syms: list[ca.SX] = []  # discrete variables
         self.pre_syms: list[ca.SX] = []  # their pre() values
+        self.discrete_init: dict[str, ca.SX] = {}  # discrete variable -> its value from initial equations
 
     # -- errors ----------------------------------------------------------------------------
     def where(self, entry: dict) -> str:
@@ -602,8 +603,10 @@ class Translator:
                     replaced.add(index)
         user_equations = self._equations(initial, self.dae.get("initial_structured_equations") or [],
                                          evaluator, frozenset(replaced))
-        # Unknowns of the initial system: states, derivatives, algebraics.
-        unknowns = self.x_syms + self.xd_syms + self.z_syms
+        # Unknowns of the initial system: states, derivatives, algebraics, and the discrete
+        # variables that initial equations fix (events.py).
+        fixed_discrete = events.initial_discrete(self.d_syms, user_equations)
+        unknowns = self.x_syms + self.xd_syms + self.z_syms + fixed_discrete
         start_eq = [blt.Equation(self.x_syms[i] - self.xs_syms[i], f"start value of {state_names[i]}", "start")
                     for i in range(nx)]
         chosen = sorted(fixed)
@@ -628,8 +631,9 @@ class Translator:
         for i, var in enumerate(v for v in self.variables if v.role == STATE):
             var.exact_start = var.exact_start and i in chosen
         names = state_names + [f"der({n})" for n in state_names] + \
-            [v.name for v in self.variables if v.role in (ALGEBRAIC, OUTPUT)]
+            [v.name for v in self.variables if v.role in (ALGEBRAIC, OUTPUT)] + [s.name() for s in fixed_discrete]
         solution = blt.solve(equations, unknowns, names, "the initialisation problem")
+        self.discrete_init = dict(zip([s.name() for s in fixed_discrete], solution[len(solution) - len(fixed_discrete):]))
         return ca.vertcat(*solution[:nx])
 
     def _init_der(self, value: Array, node: Any) -> Array:

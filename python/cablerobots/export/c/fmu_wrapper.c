@@ -297,7 +297,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     m->name = (char *)alloc(m, strlen(tmp.name) + 1, 1);
     if (m->name) strcpy(m->name, tmp.name);
 #if HAS_EVENTS
-    cr_work_fn event_works[] = {cr_event_work, cr_ind_work, cr_tev_work};
+    cr_work_fn event_works[] = {cr_event_work, cr_ind_work, cr_tev_work, cr_dinit_work};
 #endif
     for (i = 0; i < (int)(sizeof works / sizeof works[0]); i++) {
         works[i](&a, &r, &iw, &w);
@@ -936,9 +936,22 @@ static fmi2Status ev_iterate(Model *m, int init) {
     return fmi2OK;
 }
 
-/* Initialisation: discrete variables from their start values, the instants of time events and
- * samples, the conditions at the initial point (the initial states are solved again when they
- * depend on them), then the initial event iteration (initial() true). Idempotent. */
+/* The initial states and the discrete variables initial equations fix (the start values of the
+ * other discrete variables in R). */
+static fmi2Status ev_initial_values(Model *m) {
+    const double *in[5] = {&m->time, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCPX), m->xs};
+    double d0[DIM(ND)], *out_d[1] = {d0}, *out_x[1] = {m->R + OFF_X};
+    if (NX > 0 && call(m, cr_init, 5, in, 1, out_x)) return fail(m, "%s", "the initialisation problem failed");
+    if (call(m, cr_dinit, 5, in, 1, out_d)) return fail(m, "%s", "the initialisation problem failed");
+    if (ND > 0) memcpy(m->R + OFF_D, d0, sizeof(double) * ND);
+    invalidate(m);
+    return fmi2OK;
+}
+
+/* Initialisation: discrete variables from their start values and initial equations, the
+ * instants of time events and samples, the conditions at the initial point (the initial values
+ * are solved again when they depend on them), then the initial event iteration (initial()
+ * true). Idempotent. */
 static fmi2Status ev_initialize(Model *m) {
     double flags[NREL + 1], xn[DIM(NX)], dn[DIM(ND)], rn[DIM(NREL)];
     double *out[3] = {xn, dn, rn};
@@ -949,6 +962,7 @@ static fmi2Status ev_initialize(Model *m) {
         for (k = 0; k < ND; k++) m->R[OFF_D + k] = R_START[OFF_D + k];
         for (k = 0; k < NREL; k++) m->R[OFF_R + k] = 0.0;
         if (call(m, cr_tev, 2, in, 2, out_t)) return fail(m, "%s", "evaluating the time events failed");
+        if (ev_initial_values(m) == fmi2Error) return fmi2Error;
     }
     for (k = 0; k < NIND; k++) m->ev.side[k] = 0.0;
     for (k = 0; k < NREL; k++) {
@@ -967,11 +981,7 @@ static fmi2Status ev_initialize(Model *m) {
         if (call(m, cr_event, 6, in, 3, out)) return fail(m, "%s", "evaluating the event equations failed");
         same = memcmp(rn, m->R + OFF_R, sizeof(double) * NREL) == 0;
         memcpy(m->R + OFF_R, rn, sizeof(double) * NREL);
-        if (!same && NX > 0) {
-            const double *in_i[5] = {&m->time, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCPX), m->xs};
-            double *out_i[1] = {m->R + OFF_X};
-            if (call(m, cr_init, 5, in_i, 1, out_i)) return fail(m, "%s", "the initialisation problem failed");
-        }
+        if (!same && ev_initial_values(m) == fmi2Error) return fmi2Error;
     }
     invalidate(m);
     return ev_iterate(m, 1);
