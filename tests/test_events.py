@@ -223,6 +223,29 @@ def test_time_events_edge_change_initial_and_pre(models, mode):
     assert np.array_equal(late, (t[_away_from(t, np.array([0.75]), 1e-9)] >= 0.75).astype(float))
 
 
+# -- events of inputs ---------------------------------------------------------------------------
+@pytest.mark.parametrize("mode", MODES)
+def test_relations_and_when_clauses_on_an_input(models, mode):
+    from cablerobots.fmu import input_signal
+
+    # u: 0 -> 1 -> 0 -> 1 (piecewise linear), above 0.5 on (0.5, 1.5) and after 2.5
+    signal = input_signal(np.array([0.0, 1.0, 2.0, 3.0]), {"u": np.array([0.0, 1.0, 0.0, 1.0])})
+    r = models.simulate("InputEvents", None, mode, stop_time=3.0, inputs=signal, output_interval=0.05,
+                        outputs=["x", "y", "n", "tUp"])
+    t = r["time"].to_numpy()
+    on = np.clip(t - 0.5, 0, 1.0) + np.clip(t - 2.5, 0, None)
+    assert_close(r["x"].to_numpy(), on, 1e-6, f"{mode} time switched on")
+    end = r.iloc[-1]
+    assert end["n"] == 2 and end["tUp"] == pytest.approx(2.5, abs=EVENT_TIME_TOL)
+
+
+def test_event_fmus_pass_fmpy_validation(models):
+    from fmpy.validation import validate_fmu
+
+    for stem in ("BouncingBall", "Thermostat", "SampleHold", "InputEvents"):
+        assert validate_fmu(str(models.fmu(stem))) == [], stem
+
+
 # -- third-party event models: their discrete signals -------------------------------------------
 EXTERNAL = Path(__file__).parent / "external"
 

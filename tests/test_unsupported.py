@@ -79,6 +79,16 @@ algorithm
   end when;
 end WhenStatement;
 """, UnsupportedConstructError, r"when-statement in an algorithm section", 7),
+    "TerminalOperator": ("""model TerminalOperator
+  Real x(start = 1, fixed = true);
+  discrete Real xEnd(start = 0);
+equation
+  der(x) = -x;
+  when terminal() then
+    xEnd = x;
+  end when;
+end TerminalOperator;
+""", UnsupportedConstructError, r"terminal\(\)", 6),
     "SkippedOutput": ("""model SkippedOutput
   function f
     input Real x;

@@ -107,6 +107,9 @@ class EventContext:
         self.evaluator = None
         self._varying = varying  # symbols that make an expression time-varying
         self._varying_names: set[str] | None = None
+        # pre() of continuous variables at an event: markers, so that a relation of them is
+        # known for the pre() of the relation (its held value); elsewhere pre(v) = v
+        self._markers: dict[str, tuple[ca.SX, Any]] = {}  # marker name -> (marker, variable)
 
     # -- registry ----------------------------------------------------------------------------
     def is_varying(self, value: Any) -> bool:
@@ -165,11 +168,43 @@ class EventContext:
             key, node, start=start, interval=interval, kind=SAMPLE)
         return self._value(cond)
 
+    # -- pre() of continuous variables -------------------------------------------------------
+    def _marked(self, name: str, value: Array) -> Array:
+        out = np.empty(value.shape, dtype=object)
+        for idx in np.ndindex(value.shape):
+            v = value[idx]
+            if not self.is_varying(v):
+                out[idx] = v
+                continue
+            key = f"pre:{name}{list(idx) if idx else ''}"
+            if key not in self._markers:
+                self._markers[key] = (ca.SX.sym(key), v)
+            out[idx] = self._markers[key][0]
+        return out
+
+    def _has_marker(self, value: Any) -> bool:
+        return bool(self._markers) and isinstance(value, ca.SX) and \
+            any(s.name() in self._markers for s in ca.symvar(value))
+
+    def unmark(self, value: Any) -> Any:
+        """pre(v) = v for a continuous variable (its left limit at the event)."""
+        if not self._has_marker(value):
+            return value
+        markers = list(self._markers.values())
+        return ca.substitute(ca.SX(value), ca.vertcat(*[m for m, _ in markers]), ca.vertcat(*[v for _, v in markers]))
+
     # -- evaluator hooks ---------------------------------------------------------------------
     def compare(self, op: str, lhs: Array, rhs: Array, node: Any) -> Array:
         fn = COMPARE[op]
 
         def one(a, b):
+            if self._has_marker(a) or self._has_marker(b):
+                # rumoca writes pre(u > 0.5) as pre(u) > 0.5: the relation before the event
+                saved, self.mode = self.mode, PRE
+                try:
+                    return self.relation(op, self.unmark(a), self.unmark(b), node)
+                finally:
+                    self.mode = saved
             if self.is_varying(a) or self.is_varying(b):
                 return self.relation(op, a, b, node)
             return fn(a, b)
@@ -223,7 +258,10 @@ class EventContext:
                 return self._conditions_pre()
             if self.mode == CONT:
                 return self._env(base)
-            return self.pre_env.get(base, self._env(base))
+            if base in self.pre_env:
+                return self.pre_env[base]
+            value = self._env(base)
+            return self._marked(base, value) if self.mode == EVENT and value is not None else value
         if name == self.condition_array:
             return self._conditions(self.mode)
         if self.mode == PRE and name in self.pre_env:
@@ -464,6 +502,8 @@ def build_event_system(tr, cont_unknowns: list, cont_solution: list) -> EventSys
     finally:
         ctx.mode = CONT
         ctx.reset_mode_cache()
+    equations = [blt.Equation(ctx.unmark(e.residual), e.origin, e.where) for e in equations]
+    reinits = [(k, ctx.unmark(value)) for k, value in reinits]
     conditions = ctx.conditions
     cont_values = _vec(cont_unknowns)
     classify(conditions, cont_values, _vec(cont_solution), tr.t, _vec(tr.x_syms + tr.u_syms),

@@ -633,7 +633,8 @@ class Translator:
         names = state_names + [f"der({n})" for n in state_names] + \
             [v.name for v in self.variables if v.role in (ALGEBRAIC, OUTPUT)] + [s.name() for s in fixed_discrete]
         solution = blt.solve(equations, unknowns, names, "the initialisation problem")
-        self.discrete_init = dict(zip([s.name() for s in fixed_discrete], solution[len(solution) - len(fixed_discrete):]))
+        first = len(solution) - len(fixed_discrete)
+        self.discrete_init = dict(zip([s.name() for s in fixed_discrete], solution[first:]))
         return ca.vertcat(*solution[:nx])
 
     def _init_der(self, value: Array, node: Any) -> Array:

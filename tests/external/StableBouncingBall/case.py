@@ -1,4 +1,5 @@
-"""The bouncing ball with numerical tolerances (before the ball settles, where it is the classic one): free fall from h0, each bounce keeps e of the speed (analytic)."""
+"""The bouncing ball with numerical tolerances: before it settles, the classic one (free fall
+from h0, each bounce keeps e of the speed; analytic)."""
 
 import numpy as np
 

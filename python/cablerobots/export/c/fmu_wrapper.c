@@ -987,13 +987,13 @@ static fmi2Status ev_initialize(Model *m) {
     return ev_iterate(m, 1);
 }
 
-/* Whether a condition with an event indicator has changed since the last event at (t, x). */
+/* Whether a condition with an event indicator has changed since the last event at (t, x), with
+ * the inputs in R (Co-Simulation: set them with inputs_at first). */
 static int ev_crossed(Model *m, double t, const double *x, double *g) {
 #if NIND > 0
     const double *in[5] = {&t, x, PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCPX)};
     double *out[1] = {g};
     int k, crossed = 0;
-    inputs_at(m, t);
     if (call(m, cr_ind, 5, in, 1, out)) return -1;
     for (k = 0; k < NIND; k++)
         if (ev_relation(k, g[k]) != (m->R[OFF_R + IND_REL[k]] != 0.0)) crossed = 1;
@@ -1015,7 +1015,10 @@ static int ev_locate(Model *m, double ta, double *xa, double *tb, double *xb) {
     double ga[DIM(NIND)], gb[DIM(NIND)], gm[DIM(NIND)], xm[DIM(NX)];
     double wa = 1.0, wb = 1.0; /* Illinois weights of the retained end points */
     int iteration, k, side = 0, code;
-    if (ev_crossed(m, ta, xa, ga) < 0 || ev_crossed(m, *tb, xb, gb) < 0) return RB_RHS_FAILED;
+    inputs_at(m, ta);
+    if (ev_crossed(m, ta, xa, ga) < 0) return RB_RHS_FAILED;
+    inputs_at(m, *tb);
+    if (ev_crossed(m, *tb, xb, gb) < 0) return RB_RHS_FAILED;
     for (iteration = 0; iteration < 200 && *tb - ta > 1e-12 * (1.0 + fabs(*tb)); iteration++) {
         double tm = *tb, width = *tb - ta;
         int crossed;
@@ -1034,6 +1037,7 @@ static int ev_locate(Model *m, double ta, double *xa, double *tb, double *xb) {
             code = rb_advance(m->rb, m, rb_rhs_cb, rb_jac_cb, &t, tm, xm);
             if (code != RB_OK) return code;
         }
+        inputs_at(m, tm);
         crossed = ev_crossed(m, tm, xm, gm);
         if (crossed < 0) return RB_RHS_FAILED;
         if (crossed) {
@@ -1068,6 +1072,7 @@ static int ev_integrate(Model *m, double *t, double tnext, int *found) {
         memcpy(x0, x, sizeof(double) * NX);
         code = rb_advance(m->rb, m, rb_rhs_cb, rb_jac_cb, t, target, x);
         if (code != RB_OK) return code;
+        inputs_at(m, *t);
         crossed = ev_crossed(m, *t, x, g);
         if (crossed < 0) return RB_RHS_FAILED;
         if (crossed) {
