@@ -115,13 +115,10 @@ class EventContext:
     def is_varying(self, value: Any) -> bool:
         if to_number(value) is not None or not isinstance(value, ca.SX):
             return False
-        if self._varying_names is None:
-            self._varying_names = {s.name() for s in self._varying}
-        names = {s.name() for s in ca.symvar(value)}
-        return bool(names & self._varying_names) or any(n in names for n in self._held_names())
-
-    def _held_names(self) -> set[str]:
-        return {c.held.name() for c in self.conditions} | {c.live.name() for c in self.conditions}
+        if self._varying_names is None:  # the variables, and the conditions (they change at events)
+            self._varying_names = {s.name() for s in self._varying} | \
+                {c.held.name() for c in self.conditions} | {c.live.name() for c in self.conditions}
+        return any(s.name() in self._varying_names for s in ca.symvar(value))
 
     def _new(self, key: tuple, node: Any, **kw) -> Condition:
         index = len(self.conditions)

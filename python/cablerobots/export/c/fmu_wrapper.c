@@ -276,7 +276,11 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     casadi_int a, r, iw, w;
     int i;
     cr_work_fn works[] = {cr_calc_work, cr_start_work, cr_init_work, cr_rhs_work,
-                          cr_ode_work,  cr_jac_work,   cr_dir_work,  cr_check_work};
+                          cr_ode_work,  cr_jac_work,   cr_dir_work,  cr_check_work,
+#if HAS_EVENTS
+                          cr_event_work, cr_ind_work, cr_tev_work, cr_dinit_work
+#endif
+    };
     (void)fmuResourceLocation;
     (void)visible;
     if (!functions || !functions->logger) return NULL;
@@ -296,9 +300,6 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     m->logging = loggingOn;
     m->name = (char *)alloc(m, strlen(tmp.name) + 1, 1);
     if (m->name) strcpy(m->name, tmp.name);
-#if HAS_EVENTS
-    cr_work_fn event_works[] = {cr_event_work, cr_ind_work, cr_tev_work, cr_dinit_work};
-#endif
     for (i = 0; i < (int)(sizeof works / sizeof works[0]); i++) {
         works[i](&a, &r, &iw, &w);
         if (a > sz_arg) sz_arg = a;
@@ -306,15 +307,6 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         if (iw > sz_iw) sz_iw = iw;
         if (w > sz_w) sz_w = w;
     }
-#if HAS_EVENTS
-    for (i = 0; i < (int)(sizeof event_works / sizeof event_works[0]); i++) {
-        event_works[i](&a, &r, &iw, &w);
-        if (a > sz_arg) sz_arg = a;
-        if (r > sz_res) sz_res = r;
-        if (iw > sz_iw) sz_iw = iw;
-        if (w > sz_w) sz_w = w;
-    }
-#endif
     m->arg = (const casadi_real **)alloc(m, (size_t)sz_arg + 8, sizeof(casadi_real *));
     m->res = (casadi_real **)alloc(m, (size_t)sz_res + 8, sizeof(casadi_real *));
     m->iw = (casadi_int *)alloc(m, (size_t)sz_iw + 1, sizeof(casadi_int));
@@ -821,6 +813,7 @@ static int rb_lsolve_cb(void *ctx, double *b) {
 #define REL_TIME 1
 #define REL_SAMPLE 3
 #define EV_MAX_ITERATIONS 100
+#define EV_MAX_EVENTS_PER_STEP 100000
 
 static double ev_tolerance(double t) { return 1e-9 * (1.0 + fabs(t)); }
 
@@ -1084,8 +1077,20 @@ static int ev_integrate(Model *m, double *t, double tnext, int *found) {
 }
 
 /* Co-Simulation: integrate from *t to tend handling every event on the way (time events and
- * samples exactly, state events located inside the solver steps). */
+ * samples exactly, state events located inside the solver steps). An event at the start (new
+ * inputs crossed a relation) is handled first. */
 static int ev_advance(Model *m, double *t, double tend) {
+    long events = 0;
+    double g[DIM(NIND)];
+    inputs_at(m, *t);
+    if (NIND > 0) {
+        int crossed = ev_crossed(m, *t, m->R + OFF_X, g);
+        if (crossed < 0) return RB_RHS_FAILED;
+        if (crossed) {
+            if (ev_iterate(m, 0) != fmi2OK) return EV_FAILED;
+            if (m->rb) rb_reset(m->rb);
+        }
+    }
     while (*t < tend) {
         int defined, found = 0, code = RB_OK;
         double flags[NREL + 1], tnext = ev_next_time(m, &defined);
@@ -1098,6 +1103,11 @@ static int ev_advance(Model *m, double *t, double tend) {
         inputs_at(m, *t);
         invalidate(m);
         if (found || ev_flags(m, 0, flags)) {
+            if (++events > EV_MAX_EVENTS_PER_STEP) {
+                logmsg(m, fmi2Error, "logStatusError", "t = %g: more than %d events in one communication step "
+                       "(chattering, or a Zeno point such as a ball coming to rest)", *t, EV_MAX_EVENTS_PER_STEP);
+                return EV_FAILED;
+            }
             if (ev_iterate(m, 0) != fmi2OK) return EV_FAILED;
             if (m->rb) rb_reset(m->rb); /* a discontinuity: choose the step size afresh */
         }
