@@ -280,7 +280,7 @@ def test_external_event_model_discrete_signals_match_their_reference(case_file, 
         r = simulate(fmu, mode, stop_time=case.STOP_TIME, outputs=case.OUTPUTS + case.DISCRETE,
                      output_interval=interval, relative_tolerance=rtol)
         t = r["time"].to_numpy()
-        expected = case.reference(t)
+        expected = {**case.reference(t), **case.discrete_reference(t)}
         # rows at an event (ME records both sides of it) and just around it
         at_event = np.zeros(len(t), dtype=bool)
         for signal in case.DISCRETE:

@@ -11,6 +11,15 @@ EVENTS = True
 
 
 def reference(t):
+    return {"T": _phases(t)["T"]}
+
+
+def discrete_reference(t):
+    """The DISCRETE signals (tests/test_events.py compares them away from the events)."""
+    return {"Q": _phases(t)["Q"]}
+
+
+def _phases(t):
     C, h, Qc, Tamb, Tbar = 1.0, 2.0, 25.0, 285.0, 295.0
     t = np.asarray(t, dtype=float)
     T, Q = np.empty_like(t), np.empty_like(t)

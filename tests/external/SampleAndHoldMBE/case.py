@@ -27,7 +27,10 @@ def _states(t):
 def reference(t):
     t = np.asarray(t, dtype=float)
     x = _states(t)
-    # the last sample at or before t (the output grid meets the samples every 0.13 s: those
-    # rows record the value after the sample)
-    held = _states(np.floor(t / _PERIOD + 1e-9) * _PERIOD)[:, 2]
-    return {"phi1": x[:, 0], "omega1": x[:, 2], "omega1_measured": held}
+    return {"phi1": x[:, 0], "omega1": x[:, 2]}
+
+
+def discrete_reference(t):
+    """The DISCRETE signals (tests/test_events.py compares them away from the samples)."""
+    t = np.asarray(t, dtype=float)
+    return {"omega1_measured": _states(np.floor(t / _PERIOD + 1e-9) * _PERIOD)[:, 2]}
