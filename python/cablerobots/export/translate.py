@@ -22,13 +22,14 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ExportError, UnsupportedConstructError
-from . import blt, index_reduction
-from .expressions import UNSUPPORTED_BUILTINS, Array, Evaluator, TupleValue, arr, scalars, to_number
+from . import blt, events, index_reduction
+from .expressions import EVENT_BUILTINS, UNSUPPORTED_BUILTINS, Array, Evaluator, TupleValue, arr, scalars, to_number
 from .frontend import FrontEndResult
 
 # FMI roles of scalar variables.
 STATE, DERIVATIVE, ALGEBRAIC, OUTPUT, INPUT = "state", "derivative", "algebraic", "output", "input"
 PARAMETER, CALCULATED, CONSTANT = "parameter", "calculatedParameter", "constant"
+DISCRETE = "discrete"  # discrete-time Real, Integer and Boolean variables (events.py)
 
 
 @dataclass
@@ -47,6 +48,7 @@ class ScalarVariable:
     min: float | None = None
     max: float | None = None
     nominal: float | None = None
+    is_output: bool = False  # a discrete variable that is an output of the model
 
 
 @dataclass
@@ -77,6 +79,9 @@ class OdeModel:
     xdot: ca.SX  # in t, x, u, p, cp
     z: ca.SX  # in t, x, u, p, cp
     assertions: list[Assertion] = field(default_factory=list)
+    # Events (events.py); where there are, cp is [calculated parameters | one placeholder per
+    # constant | discrete variables | held conditions], the layout of the wrapper's array.
+    events: events.EventSystem | None = None
 
     def role(self, role: str) -> list[ScalarVariable]:
         return [v for v in self.variables if v.role == role]
@@ -122,6 +127,10 @@ class Translator:
         self.demoted_starts: dict[str, Any] = {}  # states index reduction made algebraic -> start value
         self.z_entries: list[dict] = []  # DAE entry of every algebraic scalar
         self._cp_vectors: tuple | None = None  # (calculated parameter symbols, their expressions)
+        self.events: events.EventContext | None = None
+        self.d_syms: list[ca.SX] = []  # discrete variables
+        self.pre_syms: list[ca.SX] = []  # their pre() values
+        self.discrete_init: dict[str, ca.SX] = {}  # discrete variable -> its value from initial equations
 
     # -- errors ----------------------------------------------------------------------------
     def where(self, entry: dict) -> str:
@@ -132,6 +141,7 @@ class Translator:
         self._refuse_events()
         self._declare_parameters()
         self._declare_unknowns()
+        self._declare_events()
         equations = self._reduce_index(self._model_equations())
         names = self._names(DERIVATIVE) + self._names(ALGEBRAIC, OUTPUT) + [s.name() for s in self.internal_syms]
         unknowns = self.xd_syms + self.z_syms + self.internal_syms
@@ -146,6 +156,11 @@ class Translator:
         init = self._initialisation(equations)
         assertions = self._assertions(dict(zip([s.name() for s in unknowns], solution))) + \
             [self._convergence_assertion(loop) for loop in loops]
+        event_system = events.build_event_system(self, unknowns, solution)
+        cp = self.cp_syms
+        if event_system is not None:
+            placeholders = [ca.SX.sym(f"constant[{k}]") for k in range(len(self.role_of(CONSTANT)))]
+            cp = cp + placeholders + self.d_syms + [c.held for c in event_system.conditions]
         return OdeModel(
             name=self.front.model,
             description=self.front.description,
@@ -154,7 +169,7 @@ class Translator:
             x=_vec(self.x_syms),
             u=_vec(self.u_syms),
             p=_vec(self.p_syms),
-            cp=_vec(self.cp_syms),
+            cp=_vec(cp),
             xs=_vec(self.xs_syms),
             calc=_vec(self.cp_exprs),
             start=_vec(self.start_exprs),
@@ -162,60 +177,86 @@ class Translator:
             xdot=xdot,
             z=z,
             assertions=assertions,
+            events=event_system,
         )
 
-    # -- events are not supported -----------------------------------------------------------
+    def role_of(self, role: str) -> list[ScalarVariable]:
+        return [v for v in self.variables if v.role == role]
+
+    # -- events (events.py) ------------------------------------------------------------------
+    def _declare_events(self) -> None:
+        """The event context of the evaluators, and the discrete variables."""
+        fc = self.dae.get("f_c") or []
+        varying = [self.t] + self.x_syms + self.xd_syms + self.z_syms + self.u_syms
+        self.events = events.EventContext(self.sources, lambda node: self._where_node(node), varying, self.env.get)
+        if fc:
+            target = fc[0].get("lhs")
+            name = target.get("name") if isinstance(target, dict) else str(target)
+            self.events.condition_array = name.split("[")[0]
+            self.events.condition_nodes = [self._when_condition(eq) or eq["rhs"] for eq in fc]
+        entries = {**(self.dae.get("z") or {}), **(self.dae.get("m") or {})}
+        entries.pop(self.events.condition_array, None)
+        self.d_syms, self.pre_syms = events.declare_discrete(self, entries)
+        self.events._varying += self.d_syms + self.pre_syms
+
+    def _when_condition(self, condition: dict) -> dict | None:
+        """The when-clause condition (as written, from the flat model) that an entry of rumoca's
+        condition array stands for: rumoca 0.9.13 lowers ``edge(b)`` of a Boolean defined by an
+        equation to ``expr and not expr``, losing the pre(). Matched by source position."""
+        if not hasattr(self, "_when_conditions"):
+            from .expressions import _find_span
+
+            self._when_conditions = {}
+            for clause in self.front.flat.get("when_clauses") or []:
+                cond = clause.get("condition") or {}
+                for item in cond["Array"]["elements"] if "Array" in cond else [cond]:
+                    span = _find_span(item)
+                    if span:
+                        self._when_conditions[(span.get("source"), span["start"])] = item
+        target = condition.get("lhs") or {}
+        span = (target.get("component_ref") or {}).get("span") if isinstance(target, dict) else None
+        return self._when_conditions.get((span.get("source"), span["start"])) if span else None
+
+    def _where_node(self, node: Any) -> str:
+        from .expressions import _find_name, _find_span
+
+        return self.sources.locate(_find_span(node), _find_name(node))
+
+    # -- event constructs without support --------------------------------------------------
     def _refuse_events(self) -> None:
-        # Name the construct the user wrote (pre(), sample(), when) before its consequences
-        # in the DAE (discrete variables, relations) would be reported instead.
+        """Event constructs the builtin backend does not handle (the others: events.py)."""
         flat = self.front.flat
         for node in _walk(flat.get("equations") or [], flat.get("initial_equations") or []):
             call = node.get("BuiltinCall")
-            if isinstance(call, dict) and call.get("function") in UNSUPPORTED_BUILTINS:
+            name = call.get("function") if isinstance(call, dict) else None
+            if name in UNSUPPORTED_BUILTINS and name not in EVENT_BUILTINS and name != "Reinit":
                 raise UnsupportedConstructError(
-                    f"unsupported Modelica construct: {UNSUPPORTED_BUILTINS[call['function']]} "
+                    f"unsupported Modelica construct: {UNSUPPORTED_BUILTINS[name]} "
                     f"({self.sources.locate(_span_of(node))})")
-        for clause in flat.get("when_clauses") or []:
-            cond = clause.get("condition")
-            text = (self.sources.text(_span_of(cond)) or "").strip()
-            raise UnsupportedConstructError(
-                f"unsupported Modelica construct: when-clause `when {text}` ({self.sources.locate(_span_of(cond))}); "
-                "the builtin backend has no event handling")
         dae = self.dae
-        for eq in dae.get("f_c") or []:
-            relation = eq.get("rhs")
-            text = self.sources.text(_span_of(relation)) or "a relation"
-            raise UnsupportedConstructError(
-                f"unsupported Modelica construct: event-generating relation `{text.strip()}` in "
-                f"{eq.get('origin', 'an equation')} ({self.sources.locate(_span_of(relation))}); "
-                "the builtin backend has no event handling: wrap smooth conditions in noEvent()"
-            )
-        for key, what in (("z", "discrete-time Real variables"), ("m", "discrete-valued variables"),
-                          ("f_z", "discrete equations"), ("f_m", "discrete equations")):
-            items = dae.get(key) or {}
-            if items:
-                first = next(iter(items.values())) if isinstance(items, dict) else items[0]
-                name = first.get("name", "") if isinstance(first, dict) else ""
-                if key == "m" and name:
-                    what = f"time-varying {self.types.get(name, 'discrete')} variable"
-                raise UnsupportedConstructError(
-                    f"unsupported Modelica construct: {what} "
-                    f"({name}, {self.where(first) if isinstance(first, dict) else '?'}); "
-                    "the builtin backend handles continuous-time models only"
-                )
+        # (rumoca's synthetic_root_conditions come from abs(), which generates no events)
+        for key, what in (("triggered_conditions", "clocked (synchronous) conditions"),
+                          ("intervals", "clock intervals"), ("timings", "clocked partitions")):
+            if dae.get(key):
+                raise UnsupportedConstructError(f"unsupported Modelica construct: {what} ({self.front.model})")
         for action in dae.get("event_actions") or []:
             kind = action.get("kind") or {}
             if isinstance(kind, dict) and "Assert" in kind:
                 continue  # asserts are taken from the flat model, where they are intact
+            what = next(iter(kind), "?") if isinstance(kind, dict) else kind
             raise UnsupportedConstructError(
-                f"unsupported Modelica construct: when-clause or event action ({action.get('origin', '?')})"
-            )
-        if dae.get("scheduled_time_events"):
-            raise UnsupportedConstructError("unsupported Modelica construct: time events")
+                f"unsupported Modelica construct: event action {what} ({action.get('origin', '?')})")
+        for node in _walk(flat.get("algorithms") or [], flat.get("initial_algorithms") or []):
+            if isinstance(node.get("When"), dict):
+                raise UnsupportedConstructError(
+                    "unsupported Modelica construct: when-statement in an algorithm section (write it as a "
+                    f"when-equation) ({self.sources.locate(_span_of(node))})")
 
     # -- parameters ------------------------------------------------------------------------
     def _declare_parameters(self) -> None:
         entries = {**(self.dae.get("constants") or {}), **(self.dae.get("p") or {})}
+        # rumoca's pre() values (__pre__.v) are no parameters: events.py gives them their meaning
+        entries = {k: v for k, v in entries.items() if not k.startswith(events.PRE_PREFIX)}
         self._param_entries = entries
         self._resolving: set[str] = set()
         evaluator = Evaluator(self._binding_lookup, self.dae.get("functions") or {}, self.sources)
@@ -331,6 +372,7 @@ class Translator:
         self.start_exprs: list[Any] = []
         self.z_starts: list[Any] = []  # start values of the algebraic variables
         start_eval = Evaluator(self._env_lookup, dae.get("functions") or {}, self.sources)
+        self._start_eval = start_eval
         states = []
         for name, entry in (dae.get("x") or {}).items():
             dims = _dims(entry)
@@ -446,6 +488,10 @@ class Translator:
         return [v if to_number(v) is not None or isinstance(v, ca.SX) else 0.0 for v in scalars(value)]
 
     def _env_lookup(self, name: str) -> Array | None:
+        if self.events is not None:
+            value = self.events.lookup(name)
+            if value is not None:
+                return value
         found = self.env.get(name)
         return found if found is not None else self._enum_literal(name)
 
@@ -482,7 +528,9 @@ class Translator:
         return out
 
     def _model_equations(self) -> list[blt.Equation]:
-        self._eval = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources, der=self._der)
+        self._eval = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources, der=self._der,
+                               events=self.events)
+        self.events.evaluator = self._eval
         return self._equations(self.dae.get("f_x") or [], self.dae.get("structured_equations") or [],
                                self._eval)
 
@@ -699,7 +747,8 @@ class Translator:
         nx = len(self.x_syms)
         if nx == 0:
             return ca.SX(0, 1)
-        evaluator = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources, der=self._init_der)
+        evaluator = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources, der=self._init_der,
+                              events=self.events)
         state_names = self._names(STATE)
         initial = self.dae.get("initial_equations") or []
         fixed_names, replaced = self._fixed_starts()
@@ -710,8 +759,10 @@ class Translator:
         # States that index reduction made algebraic keep their fixed start values.
         user_equations += [blt.Equation(self.env_scalar(n) - self.demoted_starts[n], f"start value of {n}", "start")
                            for n in fixed_names if n in self.demoted_starts]
-        # Unknowns of the initial system: states, derivatives, algebraics.
-        unknowns = self.x_syms + self.xd_syms + self.z_syms + self.internal_syms
+        # Unknowns of the initial system: states, derivatives, algebraics, and the discrete
+        # variables that initial equations fix (events.py).
+        fixed_discrete = events.initial_discrete(self.d_syms, user_equations)
+        unknowns = self.x_syms + self.xd_syms + self.z_syms + self.internal_syms + fixed_discrete
         start_eq = [blt.Equation(self.x_syms[i] - self.xs_syms[i], f"start value of {state_names[i]}", "start")
                     for i in range(nx)]
         chosen = sorted(fixed)
@@ -736,11 +787,14 @@ class Translator:
         for i, var in enumerate(v for v in self.variables if v.role == STATE):
             var.exact_start = var.exact_start and i in chosen
         names = state_names + [f"der({n})" for n in state_names] + self._names(ALGEBRAIC, OUTPUT) + \
-            [s.name() for s in self.internal_syms]
+            [s.name() for s in self.internal_syms] + [s.name() for s in fixed_discrete]
         loops: list[blt.NonlinearLoop] = []
         solution = blt.solve(equations, unknowns, names, "the initialisation problem",
-                             guesses=self.xs_syms + [0.0] * nx + self.z_starts + [0.0] * len(self.internal_syms),
+                             guesses=self.xs_syms + [0.0] * nx + self.z_starts + [0.0] * len(self.internal_syms)
+                             + [0.0] * len(fixed_discrete),
                              loops=loops)
+        first = len(solution) - len(fixed_discrete)
+        self.discrete_init = dict(zip([s.name() for s in fixed_discrete], solution[first:]))
         x0 = ca.vertcat(*solution[:nx])
         for loop in loops:  # a failed Newton iteration leaves no initial state: fmi2Error
             x0 = ca.if_else(loop.converged, x0, ca.SX.nan(nx, 1))
