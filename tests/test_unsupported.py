@@ -164,11 +164,7 @@ def _cli(*args: str) -> subprocess.CompletedProcess:
                           timeout=120, check=False)
 
 
-<<<<<<< HEAD
-@pytest.mark.parametrize("name", ["Event", "SyntaxError", "DelayOperator"])
-=======
-@pytest.mark.parametrize("name", ["DelayOperator", "SyntaxError", "NonlinearLoop"])
->>>>>>> d2
+@pytest.mark.parametrize("name", ["DelayOperator", "SyntaxError", "DerOfInput"])
 def test_cli_export_of_unsupported_model_fails_with_one_line_and_no_fmu(tmp_path, name):
     source, _, _, line = CASES[name]
     library = tmp_path / f"{name}.mo"
