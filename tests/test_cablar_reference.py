@@ -8,6 +8,8 @@ cables are loaded and the platform starts to move."""
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 
@@ -15,6 +17,11 @@ from cablerobots.robot import cablar_reference as ref
 from library_fmus import fmu_dir
 
 HORIZON_S = 0.2
+
+# The trajectory comparison integrates 253 stiff states at rtol 1e-9 in scipy: minutes of CPU.
+# It runs on request (CABLEROBOTS_SLOW_TESTS=1) and in `cablerobots bench` (scipy_reference).
+slow = pytest.mark.skipif(not os.environ.get("CABLEROBOTS_SLOW_TESTS"),
+                          reason="slow scipy cross-check: set CABLEROBOTS_SLOW_TESTS=1 (or run cablerobots bench)")
 
 
 @pytest.fixture(scope="module")
@@ -36,11 +43,13 @@ def both():
     return model, outputs, result
 
 
+@slow
 def test_reference_has_the_fmus_states(both):
     model, _, _ = both
     assert model.n_states == 8 * 5 * 6 + 13  # 253, as the FMU
 
 
+@slow
 def test_pose_and_tensions_agree_with_the_fmu(both):
     _, outputs, result = both
     deviation = ref.deviation(outputs, result)
