@@ -3,16 +3,12 @@ model CABLARHold "CABLAR holding its start pose (Table 4, P1) under the static t
   import CableRobots.Types;
   parameter Types.Force T0[8] = {27.738, 28.515, 68.964, 68.935, 6.0, 6.0, 60.931, 61.241}
     "Static cable tensions at P1: a QP with a 6 N floor (cablerobots.tension.solve_tensions)";
-  CableRobots.Robots.CABLAR robot "The robot, starting at P1 in the pulley plane";
+  CableRobots.Robots.CABLAR robot(T0 = T0) "The robot, starting at P1 in the pulley plane";
   output Types.Position r[3] "Platform position";
   output Types.AngleDeg rpy[3] "Platform roll, pitch, yaw";
   output Types.Force T[8] "Cable tensions at the platform";
-protected
-  final parameter Real stretchFactor = if robot.stiffnessRule == 2 then 1 else (robot.nElm + 1)^2
-    "How much softer than E*A/l the whole cable is";
 equation
-  // Unstretched lengths that carry T0 over the start geometry: L = l*(1 + T*factor/(E*A)).
-  robot.lCmd = {robot.l0[i]/(1 + T0[i]*stretchFactor/(robot.E*robot.cable[i].A)) for i in 1:8};
+  robot.lCmd = robot.lHold; // the unstretched lengths that carry T0 over the start geometry
   robot.lCmdRate = zeros(8);
   r = robot.r;
   rpy = robot.rpy;

@@ -26,7 +26,12 @@ model CABLAR "Planar 8-cable robot CABLAR (Tables 1 and 2 of the paper) driven b
   final parameter Types.Position pP0[8, 3] = pP*transpose(R0) "Attachment points at the start, world orientation";
   final parameter Types.Length l0[8] = {sqrt((bB[i, :] - rB_0 - pP0[i, :])*(bB[i, :] - rB_0 - pP0[i, :])) for i in 1:8}
     "Initial cable lengths: the distances from the pulleys to the attachment points at the start";
-  input Types.Length lCmd[8](start = l0) "Commanded (unstretched) cable lengths from the winches";
+  parameter Types.Force T0[8] = {27.738, 28.515, 68.964, 68.935, 6.0, 6.0, 60.931, 61.241}
+    "Tensions the default winch commands hold at the start pose (static distribution at P1 with a 6 N floor, cablerobots.robot.tension)"
+    annotation(Dialog(group = "Winches"));
+  final parameter Types.Length lHold[8] = {l0[i]/(1 + T0[i]*stretchFactor/(E*cable[i].A)) for i in 1:8}
+    "Unstretched lengths that carry T0 over the start geometry: the default of lCmd";
+  input Types.Length lCmd[8](start = lHold) "Commanded (unstretched) cable lengths from the winches";
   input Types.Velocity lCmdRate[8](each start = 0) "Winch speeds: the rates of lCmd";
   CableRobots.Components.Fixed pulley[8](r = bB) "Pulley exits";
   CableRobots.Cables.ExtensibleCable cable[8](
@@ -40,6 +45,9 @@ model CABLAR "Planar 8-cable robot CABLAR (Tables 1 and 2 of the paper) driven b
   output Types.TranslationalSpringConstant k[8] "Cable stiffnesses E*A/l";
   output Types.Mass m[8] "Cable masses";
   output Types.Force T[8] "Cable tensions at the platform";
+protected
+  final parameter Real stretchFactor = if stiffnessRule == 2 then 1 else (nElm + 1)^2
+    "How much softer than E*A/l the whole cable is";
 equation
   for i in 1:8 loop
     cable[i].deltaCable = lCmd[i] - l0[i];
@@ -55,7 +63,7 @@ equation
   end for;
   r = platform.r;
   rpy = platform.rpy;
-  annotation(Documentation(info = "<html>
+  annotation(experiment(StopTime = 2, Tolerance = 1e-6, Interval = 0.01), Documentation(info = "<html>
 <p>CABLAR: eight <a href=\"modelica://CableRobots.Cables.ExtensibleCable\">extensible cables</a> from the pulley
 exits bB<sub>i</sub> (Table 1) to the attachment points pP<sub>i</sub> (Table 2) of a
 <a href=\"modelica://CableRobots.Platforms.RigidPlatform\">rigid platform</a>. Each winch sets the unstretched cable
@@ -65,5 +73,8 @@ at the distances l0 from the pulleys to the attachment points of the initial pos
 cables would pull in +x and no positive tensions could balance the platform. The platform's nominal plane is therefore
 the pulley plane: its x is 0.4 + x<sub>Table 4</sub>. Table 4 repeats points (P2 = P5, P4 = P7). The paper gives no
 platform mass: 15 kg and a box inertia are assumed.</p>
+<p>Left alone (inputs at their start values, as an importer runs it with its default experiment) the robot holds
+its start pose: lCmd defaults to lHold, the unstretched lengths that carry the static tensions T0 of the default
+pose (P1, the default platform). Another start pose or platform needs its own T0 (cablerobots.robot.tension).</p>
 <p>nElm and stiffnessRule are chosen at export (e.g. <code>cablerobots cablar --nelm 5 --stiffness series</code>).</p></html>"));
 end CABLAR;

@@ -12,6 +12,7 @@ from pathlib import Path
 from . import ExportReport
 from .build import compile_shared_library, pack_fmu
 from .codegen import generate
+from .description import library_version
 from .frontend import flatten
 from .translate import STATE, translate
 
@@ -38,7 +39,7 @@ def export(library: Path, model: str, target: Path, fmi_type: str, digest: str, 
     with tempfile.TemporaryDirectory(prefix=f"cablerobots-{identifier}-") as tmp:
         work = Path(tmp)
         sources = stage("generate C", generate, ode, identifier, front.experiment, work,
-                        guid_for(identifier, digest), fmi_type)
+                        guid_for(identifier, digest), fmi_type, "auto", library_version(library, model))
         binary = stage("compile (gcc)", compile_shared_library, sources)
         stage("pack", pack_fmu, sources, binary, target)
     return ExportReport(target, "builtin", True, timings,

@@ -15,7 +15,7 @@ import casadi as ca
 import numpy as np
 
 from .. import __version__
-from . import sparsity
+from . import description, sparsity
 from .frontend import RUMOCA_VERSION, Experiment
 from .translate import (
     ALGEBRAIC,
@@ -188,11 +188,13 @@ def model_functions(model: OdeModel) -> tuple[list[ca.Function], JacobianColorin
 
 
 def generate(model: OdeModel, model_identifier: str, experiment: Experiment, directory: Path,
-             guid: str, fmi_type: str = "me_cs", linear_solver: str = "auto") -> GeneratedSources:
+             guid: str, fmi_type: str = "me_cs", linear_solver: str = "auto",
+             version: str | None = None) -> GeneratedSources:
     """Write model_funcs.c/.h, model_data.h and modelDescription.xml into ``directory``.
 
     ``linear_solver`` of the Co-Simulation integrator: "auto" (sparse LU when it pays, see
-    :func:`.sparsity.plan`), "sparse" or "dense"."""
+    :func:`.sparsity.plan`), "sparse" or "dense". ``version`` is the library's (the
+    ``version`` annotation of its top-level package)."""
     directory.mkdir(parents=True, exist_ok=True)
     functions, coloring = model_functions(model)
     lu = sparsity.plan(len(coloring.color), coloring.colind, coloring.row, linear_solver)
@@ -202,10 +204,10 @@ def generate(model: OdeModel, model_identifier: str, experiment: Experiment, dir
     generator.generate(str(directory) + "/")
     variables = ordered_variables(model)
     (directory / "model_data.h").write_text(_model_data(model, variables, model_identifier, guid, coloring, lu))
-    description = directory / "modelDescription.xml"
-    description.write_text(_model_description(model, variables, model_identifier, guid, experiment, fmi_type))
+    xml = directory / "modelDescription.xml"
+    xml.write_text(_model_description(model, variables, model_identifier, guid, experiment, fmi_type, version))
     c_file = directory / "model_funcs.c"
-    return GeneratedSources(directory, model_identifier, guid, [c_file], description, c_file.stat().st_size)
+    return GeneratedSources(directory, model_identifier, guid, [c_file], xml, c_file.stat().st_size)
 
 
 def _c_double(value: float | None) -> str:
@@ -338,7 +340,7 @@ def _fmi_value(v: ScalarVariable, value: float | None):
 
 
 def _model_description(model: OdeModel, variables: list[ScalarVariable], identifier: str, guid: str,
-                       experiment: Experiment, fmi_type: str) -> str:
+                       experiment: Experiment, fmi_type: str, version: str | None = None) -> str:
     position = {id(v): k + 1 for k, v in enumerate(variables)}
     states = [v for v in variables if v.role == STATE]
     units = sorted({v.unit for v in variables if v.unit})
@@ -349,6 +351,7 @@ def _model_description(model: OdeModel, variables: list[ScalarVariable], identif
         + _attr("modelName", model.name)
         + _attr("guid", guid)
         + _attr("description", model.description or None)
+        + _attr("version", version)
         + _attr("generationTool",
                 f"CableRobots {__version__} builtin exporter (rumoca {RUMOCA_VERSION}, CasADi {ca.__version__})")
         + _attr("variableNamingConvention", "structured")
@@ -363,10 +366,7 @@ def _model_description(model: OdeModel, variables: list[ScalarVariable], identif
                    'canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" '
                    'maxOutputDerivativeOrder="0" canGetAndSetFMUstate="false" '
                    'canNotUseMemoryManagementFunctions="false"/>')
-    if units:
-        out.append("  <UnitDefinitions>")
-        out += [f"    <Unit{_attr('name', u)}/>" for u in units]
-        out.append("  </UnitDefinitions>")
+    out += description.unit_definitions(units, _attr)
     if any(x is not None for x in (experiment.start_time, experiment.stop_time, experiment.tolerance,
                                     experiment.interval)):
         out.append("  <DefaultExperiment" + _attr("startTime", experiment.start_time)
@@ -392,23 +392,18 @@ def _model_description(model: OdeModel, variables: list[ScalarVariable], identif
         out.append("    </ScalarVariable>")
     out.append("  </ModelVariables>")
     out.append("  <ModelStructure>")
+    dependencies = description.dependencies(model, position)
     outputs = [v for v in variables if v.role == OUTPUT]
-    if outputs:
-        out.append("    <Outputs>")
-        out += [f'      <Unknown index="{position[id(v)]}"/>' for v in outputs]
-        out.append("    </Outputs>")
     derivatives = sorted((v for v in variables if v.role == DERIVATIVE), key=lambda v: v.state_index)
-    if derivatives:
-        out.append("    <Derivatives>")
-        out += [f'      <Unknown index="{position[id(v)]}"/>' for v in derivatives]
-        out.append("    </Derivatives>")
-    initial_unknowns = [v for v in variables
-                        if v.role in (OUTPUT, DERIVATIVE, CALCULATED) or (v.role == STATE and not v.exact_start)]
-    if initial_unknowns:
-        out.append("    <InitialUnknowns>")
-        out += [f'      <Unknown index="{position[id(v)]}"/>'
-                for v in sorted(initial_unknowns, key=lambda v: position[id(v)])]
-        out.append("    </InitialUnknowns>")
+    initial_unknowns = sorted((v for v in variables if v.role in (OUTPUT, DERIVATIVE, CALCULATED)
+                               or (v.role == STATE and not v.exact_start)), key=lambda v: position[id(v)])
+    for kind, unknowns in (("Outputs", outputs), ("Derivatives", derivatives), ("InitialUnknowns", initial_unknowns)):
+        if unknowns:
+            out.append(f"    <{kind}>")
+            out += [f'      <Unknown index="{position[id(v)]}"'
+                    f'{description.dependency_attribute(dependencies.get((kind, position[id(v)])))}/>'
+                    for v in unknowns]
+            out.append(f"    </{kind}>")
     out.append("  </ModelStructure>")
     out.append("</fmiModelDescription>")
     return "\n".join(out) + "\n"

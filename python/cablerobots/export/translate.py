@@ -25,6 +25,7 @@ from ..errors import ExportError, UnsupportedConstructError
 from . import blt
 from .expressions import UNSUPPORTED_BUILTINS, Array, Evaluator, TupleValue, arr, scalars, to_number
 from .frontend import FrontEndResult
+from .units import derivative_unit
 
 # FMI roles of scalar variables.
 STATE, DERIVATIVE, ALGEBRAIC, OUTPUT, INPUT = "state", "derivative", "algebraic", "output", "input"
@@ -343,7 +344,7 @@ class Translator:
                 self.start_exprs.append(s)
         for k, state in enumerate([v for v in self.variables if v.role == STATE]):
             self.variables.append(ScalarVariable(
-                f"der({state.name})", DERIVATIVE, unit=_der_unit(state.unit),
+                f"der({state.name})", DERIVATIVE, unit=derivative_unit(state.unit),
                 description=f"der({state.description})" if state.description else None,
                 state_index=k, index=k))
         # Only the model's own outputs are FMU outputs; outputs of sub-components (a block's
@@ -685,12 +686,6 @@ def _num(node: Any) -> float | None:
 
 def _numeric_start(value: Any) -> float | None:
     return to_number(value)
-
-
-def _der_unit(unit: str | None) -> str | None:
-    if not unit:
-        return None
-    return f"{unit}/s" if "/" not in unit else f"({unit})/s"
 
 
 def _broadcast(value: Array, dims: list[int], name: str, where: str) -> Array:
