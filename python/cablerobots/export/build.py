@@ -10,7 +10,7 @@ import zipfile
 from pathlib import Path
 
 from ..errors import ExportError
-from .codegen import GeneratedSources
+from .codegen import GENERATED_HEADERS, SOURCE_FILES, WRAPPER_HEADERS, WRAPPER_SOURCES, GeneratedSources
 
 WRAPPER_DIR = Path(__file__).parent / "c"
 
@@ -45,8 +45,7 @@ def compile_shared_library(sources: GeneratedSources, optimisation: str = "-O2")
     command = [
         cc, "-shared", "-fPIC", optimisation, "-std=gnu99", "-fvisibility=hidden",
         "-DCASADI_SYMBOL_EXPORT=", f"-I{fmi_headers()}", f"-I{sources.directory}", f"-I{WRAPPER_DIR}",
-        str(WRAPPER_DIR / "fmu_wrapper.c"), str(WRAPPER_DIR / "rosenbrock.c"),
-        str(WRAPPER_DIR / "sparse_lu.c"),
+        *[str(WRAPPER_DIR / name) for name in WRAPPER_SOURCES],
         *[str(c) for c in sources.c_files], "-lm", "-o", str(out),
     ]
     result = subprocess.run(command, capture_output=True, text=True)
@@ -56,12 +55,28 @@ def compile_shared_library(sources: GeneratedSources, optimisation: str = "-O2")
     return out
 
 
+FMI_HEADERS = ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h")
+
+
+def source_files(sources: GeneratedSources) -> dict[str, Path]:
+    """What ``sources/`` of the FMU holds: every file the binary is compiled from (C99, no
+    CasADi or Python needed), the FMI 2.0 headers included, by its name in the archive."""
+    files = {name: WRAPPER_DIR / name for name in WRAPPER_SOURCES + WRAPPER_HEADERS}
+    files.update({name: sources.directory / name for name in SOURCE_FILES + GENERATED_HEADERS
+                  if name not in files})
+    files.update({name: fmi_headers() / name for name in FMI_HEADERS})
+    return files
+
+
 def pack_fmu(sources: GeneratedSources, library: Path, fmu_path: Path) -> Path:
-    """Zip modelDescription.xml and the binary; written to a temporary name, then renamed."""
+    """Zip modelDescription.xml, the binary and its C sources; written to a temporary name,
+    then renamed."""
     fmu_path.parent.mkdir(parents=True, exist_ok=True)
     partial = fmu_path.with_name(fmu_path.name + ".part")
     with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as archive:
         archive.write(sources.model_description, "modelDescription.xml")
         archive.write(library, f"binaries/{platform_folder()}/{sources.model_identifier}.so")
+        for name, path in source_files(sources).items():
+            archive.write(path, f"sources/{name}")
     os.replace(partial, fmu_path)
     return fmu_path

@@ -34,6 +34,15 @@ from .translate import (
 LAYOUT = (STATE, DERIVATIVE, "z", INPUT, PARAMETER, CALCULATED, CONSTANT)
 SET_NONE, SET_PARAMETER, SET_INPUT, SET_START = 0, 1, 2, 3
 
+# The C sources of an FMU's binary, shipped in its sources/ folder and listed in <SourceFiles>:
+# the wrapper and the integrator (c/ of this package), the model's functions (generated here),
+# and the headers they include (the FMI 2.0 headers come from fmpy, see build.fmi_headers).
+WRAPPER_SOURCES = ("fmu_wrapper.c", "rosenbrock.c", "sparse_lu.c")
+WRAPPER_HEADERS = ("rosenbrock.h", "sparse_lu.h")
+GENERATED_SOURCES = ("model_funcs.c",)
+GENERATED_HEADERS = ("model_funcs.h", "model_data.h")
+SOURCE_FILES = WRAPPER_SOURCES + GENERATED_SOURCES
+
 
 @dataclass
 class GeneratedSources:
@@ -202,12 +211,23 @@ def generate(model: OdeModel, model_identifier: str, experiment: Experiment, dir
     for f in functions:
         generator.add(f)
     generator.generate(str(directory) + "/")
+    _make_portable(directory / "model_funcs.c")
     variables = ordered_variables(model)
     (directory / "model_data.h").write_text(_model_data(model, variables, model_identifier, guid, coloring, lu))
     xml = directory / "modelDescription.xml"
     xml.write_text(_model_description(model, variables, model_identifier, guid, experiment, fmi_type, version))
     c_file = directory / "model_funcs.c"
     return GeneratedSources(directory, model_identifier, guid, [c_file], xml, c_file.stat().st_size)
+
+
+def _make_portable(path: Path) -> None:
+    """CasADi writes ``casadi_copy(0, 0, 0+ i*0)`` for an empty repmat (no calculated
+    parameters): an integer passed as a pointer, which C99 forbids and GCC 14 refuses. It copies
+    nothing; drop it so the sources build with any C99 compiler."""
+    text = path.read_text()
+    fixed = text.replace("casadi_copy(0, 0, 0+ i*0);", "/* empty copy */")
+    if fixed != text:
+        path.write_text(fixed)
 
 
 def _c_double(value: float | None) -> str:
@@ -273,6 +293,7 @@ def _model_data(model: OdeModel, variables: list[ScalarVariable], identifier: st
         _c_array("unsigned char", "SETTABLE", settable),
         _c_array("char", "STATE_START_EXACT", ["1" if v.exact_start else "0" for v in states]),
         _c_array("double", "STATE_NOMINAL", [_c_double(abs(v.nominal) if v.nominal else 1.0) for v in states]),
+        _c_array("char* const", "VAR_NAME", [_c_string(v.name) for v in variables]),
         _c_array("char* const", "ASSERT_MESSAGE",
                  [_c_string(f"{a.message} ({a.where})") for a in model.assertions]),
         _c_array("int", "JAC_COLIND", [str(i) for i in coloring.colind]),
@@ -358,14 +379,17 @@ def _model_description(model: OdeModel, variables: list[ScalarVariable], identif
         + _attr("numberOfEventIndicators", "0")
         + ">"
     )
+    capabilities = ('providesDirectionalDerivative="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" '
+                    'canNotUseMemoryManagementFunctions="false"')
+    source_files = ["    <SourceFiles>", *[f'      <File name="{name}"/>' for name in SOURCE_FILES], "    </SourceFiles>"]
     if fmi_type in ("me", "me_cs"):
-        out.append(f'  <ModelExchange modelIdentifier="{identifier}" providesDirectionalDerivative="true" '
-                   'canGetAndSetFMUstate="false" canNotUseMemoryManagementFunctions="false"/>')
+        out.append(f'  <ModelExchange modelIdentifier="{identifier}" {capabilities}>')
+        out += source_files + ["  </ModelExchange>"]
     if fmi_type in ("cs", "me_cs"):
-        out.append(f'  <CoSimulation modelIdentifier="{identifier}" providesDirectionalDerivative="true" '
+        out.append(f'  <CoSimulation modelIdentifier="{identifier}" {capabilities} '
                    'canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" '
-                   'maxOutputDerivativeOrder="0" canGetAndSetFMUstate="false" '
-                   'canNotUseMemoryManagementFunctions="false"/>')
+                   'maxOutputDerivativeOrder="0">')
+        out += source_files + ["  </CoSimulation>"]
     out += description.unit_definitions(units, _attr)
     if any(x is not None for x in (experiment.start_time, experiment.stop_time, experiment.tolerance,
                                     experiment.interval)):

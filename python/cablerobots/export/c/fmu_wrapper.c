@@ -22,6 +22,7 @@
  */
 #include <math.h>
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -144,11 +145,28 @@ static int eval_rhs_at(Model *m, double t, const double *x, double *xdot) {
     return call(m, cr_rhs, 5, in, 1, out);
 }
 
+/* NaN/inf: the first of R[vr] for vr in [from, to) (outputs only among z when outputs_only)
+ * that is not finite is reported by name with the time, and makes the call fail. */
+static int report_nonfinite(Model *m, int from, int to, int outputs_only, const char *what) {
+    int vr;
+    for (vr = from; vr < to; vr++) {
+        double v = m->R[vr];
+        if (isfinite(v)) continue;
+        if (outputs_only && vr >= OFF_Z && vr < OFF_Z + NZ && Z_OUTPUT_INDEX[vr - OFF_Z] < 0) continue;
+        logmsg(m, fmi2Error, "logStatusError", "t = %.17g: %s %s is %s, the first value that is not finite",
+               m->time, what, VAR_NAME[vr], v != v ? "NaN" : (v > 0 ? "+inf" : "-inf"));
+        return 1;
+    }
+    return 0;
+}
+
 static int eval_all(Model *m) {
     const double *in[5] = {&m->time, PTR(OFF_X, NX), PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCP)};
     double *out[2] = {WPTR(OFF_XD, NX), WPTR(OFF_Z, NZ)};
     if (m->all_fresh) return 0;
     if (call(m, cr_ode, 5, in, 2, out)) return 1;
+    if (report_nonfinite(m, OFF_XD, OFF_Z, 0, "derivative") || report_nonfinite(m, OFF_Z, OFF_U, 1, "output"))
+        return 1;
     m->all_fresh = m->rhs_fresh = 1;
     return 0;
 }
@@ -156,6 +174,7 @@ static int eval_all(Model *m) {
 static int eval_rhs(Model *m) {
     if (m->rhs_fresh) return 0;
     if (eval_rhs_at(m, m->time, m->R + OFF_X, m->R + OFF_XD)) return 1;
+    if (report_nonfinite(m, OFF_XD, OFF_Z, 0, "derivative")) return 1;
     m->rhs_fresh = 1;
     return 0;
 }
@@ -328,34 +347,36 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
     return fmi2OK;
 }
 
+/* The Co-Simulation integrator with the instance's tolerances (and its sparse LU). */
+static fmi2Status create_solver(Model *m) {
+    int i;
+    if (m->rb) rb_free(m->rb);
+    m->rb = rb_create(NX);
+    if (!m->rb) return fail(m, "%s", "out of memory for the integrator");
+    m->rb->rtol = m->tolerance;
+    for (i = 0; i < NX; i++) m->atol[i] = m->tolerance * STATE_NOMINAL[i];
+    m->rb->atol = m->atol;
+#if USE_SPARSE_LU
+    if (!m->lu_dense) m->lu_dense = (double *)alloc(m, (size_t)NX * NX, sizeof(double));
+    if (!m->lu_dense) return fail(m, "%s", "out of memory for the integrator");
+    memset(m->lu_work, 0, sizeof m->lu_work);
+    rb_set_linear_solver(m->rb, rb_lsetup_cb, rb_lsolve_cb);
+#endif
+    return fmi2OK;
+}
+
 fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     Model *m = (Model *)c;
     fmi2Status status;
-    int i;
     if (!m || m->state != ST_INIT) return fmi2Error;
     status = initialize(m);
     if (status == fmi2Error) {
         m->state = ST_ERROR;
         return status;
     }
-    if (m->type == fmi2CoSimulation && NX > 0) {
-        m->rb = rb_create(NX);
-        if (!m->rb) {
-            m->state = ST_ERROR;
-            return fail(m, "%s", "out of memory for the integrator");
-        }
-        m->rb->rtol = m->tolerance;
-        for (i = 0; i < NX; i++) m->atol[i] = m->tolerance * STATE_NOMINAL[i];
-        m->rb->atol = m->atol;
-#if USE_SPARSE_LU
-        if (!m->lu_dense) m->lu_dense = (double *)alloc(m, (size_t)NX * NX, sizeof(double));
-        if (!m->lu_dense) {
-            m->state = ST_ERROR;
-            return fail(m, "%s", "out of memory for the integrator");
-        }
-        memset(m->lu_work, 0, sizeof m->lu_work);
-        rb_set_linear_solver(m->rb, rb_lsetup_cb, rb_lsolve_cb);
-#endif
+    if (m->type == fmi2CoSimulation && NX > 0 && create_solver(m) != fmi2OK) {
+        m->state = ST_ERROR;
+        return fmi2Error;
     }
     m->state = (m->type == fmi2ModelExchange) ? ST_EVENT : ST_STEP;
     return status;
@@ -492,34 +513,193 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
     return nvr == 0 ? fmi2OK : fail((Model *)c, "%s", "the model has no String variables");
 }
 
+/* ------------------------------------------------------------------ FMU state --- */
+/*
+ * fmi2GetFMUstate & co (ME and CS). An fmi2FMUstate is its own serialised form, a block of
+ * state_size() bytes, so in-memory snapshots and serialised ones share one code path:
+ *     header | presence flags | the Model struct | the integrator (rb_state_save) | buffers
+ *
+ * For whoever adds per-instance state (see also /work/notes/i.md):
+ *  - a plain member of Model (number, flag, fixed-size array) is covered as it is: the
+ *    whole struct is copied. Nothing to register.
+ *  - a pointer member goes into exactly one of the two lists below: INSTANCE_MEMBERS (it
+ *    belongs to the instance and is kept as the restoring instance has it: callbacks, work
+ *    space) or STATE_BUFFERS (a heap buffer whose contents are state, with its size).
+ *  - members of the integrator: RB_POINTERS in rosenbrock.c.
+ * tests/test_fmu_state.py fails when a pointer member of Model is in neither list.
+ * A serialised state is accepted by an instance of the same FMU and the same binary
+ * layout (GUID, struct sizes and FMU type are checked).
+ */
+typedef struct {
+    size_t offset, size; /* of the member */
+} member_ref;
+typedef struct {
+    size_t offset; /* of the pointer member */
+    size_t bytes;  /* it points to */
+} buffer_ref;
+
+#define MEMBER(field) {offsetof(Model, field), sizeof(((Model *)0)->field)}
+#define BUFFER(field, bytes) {offsetof(Model, field), (bytes)}
+static const member_ref INSTANCE_MEMBERS[] = {
+    MEMBER(cb), MEMBER(name), MEMBER(logging), MEMBER(arg), MEMBER(res), MEMBER(iw), MEMBER(w), MEMBER(rb),
+};
+static const buffer_ref STATE_BUFFERS[] = {
+#if USE_SPARSE_LU
+    BUFFER(lu_dense, sizeof(double) * NX * NX),
+#endif
+    {0, 0} /* end */
+};
+#define N_INSTANCE_MEMBERS (sizeof INSTANCE_MEMBERS / sizeof INSTANCE_MEMBERS[0])
+#define N_STATE_BUFFERS (sizeof STATE_BUFFERS / sizeof STATE_BUFFERS[0] - 1)
+#define STATE_MAGIC "CRFMUS1"
+
+typedef struct {
+    char magic[8];
+    char guid[64];
+    int type;
+    unsigned long total, model_size, solver_size;
+} state_header;
+
+static size_t solver_size(void) { return NX > 0 ? rb_state_size(NX) : 0; }
+
+static size_t state_size(void) {
+    size_t i, size = sizeof(state_header) + 1 + N_STATE_BUFFERS + sizeof(Model) + solver_size();
+    for (i = 0; i < N_STATE_BUFFERS; i++) size += STATE_BUFFERS[i].bytes;
+    return size;
+}
+
+static void **buffer_at(Model *m, size_t i) { return (void **)((unsigned char *)m + STATE_BUFFERS[i].offset); }
+
+static void state_save(Model *m, unsigned char *buf) {
+    state_header h;
+    unsigned char *flags = buf + sizeof h, *at = flags + 1 + N_STATE_BUFFERS;
+    size_t i;
+    memset(&h, 0, sizeof h);
+    memcpy(h.magic, STATE_MAGIC, sizeof STATE_MAGIC);
+    strncpy(h.guid, MODEL_GUID, sizeof h.guid - 1);
+    h.type = (int)m->type;
+    h.total = (unsigned long)state_size();
+    h.model_size = (unsigned long)sizeof(Model);
+    h.solver_size = (unsigned long)solver_size();
+    memcpy(buf, &h, sizeof h);
+    memcpy(at, m, sizeof(Model));
+    /* no addresses in the bytes: the pointer members mean nothing to another instance */
+    for (i = 0; i < N_INSTANCE_MEMBERS; i++) memset(at + INSTANCE_MEMBERS[i].offset, 0, INSTANCE_MEMBERS[i].size);
+    for (i = 0; i < N_STATE_BUFFERS; i++) memset(at + STATE_BUFFERS[i].offset, 0, sizeof(void *));
+    at += sizeof(Model);
+    flags[0] = m->rb != NULL;
+    if (m->rb) rb_state_save(m->rb, at);
+    else memset(at, 0, solver_size());
+    at += solver_size();
+    for (i = 0; i < N_STATE_BUFFERS; i++) {
+        void *p = *buffer_at(m, i);
+        flags[1 + i] = p != NULL;
+        if (p) memcpy(at, p, STATE_BUFFERS[i].bytes);
+        else memset(at, 0, STATE_BUFFERS[i].bytes);
+        at += STATE_BUFFERS[i].bytes;
+    }
+}
+
+/* Whether buf (n bytes) is a state of this FMU, this binary and the instance's FMU type. */
+static fmi2Status state_check(Model *m, const unsigned char *buf, size_t n) {
+    state_header h;
+    if (!buf || n < sizeof h) return fail(m, "%s", "FMU state: too few bytes");
+    memcpy(&h, buf, sizeof h);
+    if (memcmp(h.magic, STATE_MAGIC, sizeof STATE_MAGIC) != 0)
+        return fail(m, "%s", "FMU state: these bytes are not a CableRobots FMU state");
+    h.guid[sizeof h.guid - 1] = '\0';
+    if (strcmp(h.guid, MODEL_GUID) != 0) return fail(m, "FMU state of another FMU (GUID %s)", h.guid);
+    if (h.total != (unsigned long)n || h.total != (unsigned long)state_size() ||
+        h.model_size != (unsigned long)sizeof(Model) || h.solver_size != (unsigned long)solver_size())
+        return fail(m, "%s", "FMU state from a binary of another layout (rebuilt with another compiler?)");
+    if (h.type != (int)m->type)
+        return fail(m, "%s", "FMU state of a Model Exchange instance given to Co-Simulation or the reverse");
+    return fmi2OK;
+}
+
+static fmi2Status state_load(Model *m, const unsigned char *buf) {
+    const unsigned char *flags = buf + sizeof(state_header), *at = flags + 1 + N_STATE_BUFFERS;
+    Model *keep = (Model *)alloc(m, 1, sizeof(Model));
+    size_t i;
+    if (!keep) return fail(m, "%s", "out of memory restoring the FMU state");
+    memcpy(keep, m, sizeof(Model));
+    memcpy(m, at, sizeof(Model));
+    for (i = 0; i < N_INSTANCE_MEMBERS; i++)
+        memcpy((unsigned char *)m + INSTANCE_MEMBERS[i].offset, (unsigned char *)keep + INSTANCE_MEMBERS[i].offset,
+               INSTANCE_MEMBERS[i].size);
+    for (i = 0; i < N_STATE_BUFFERS; i++) *buffer_at(m, i) = *buffer_at(keep, i);
+    release(m, keep);
+    at += sizeof(Model);
+    if (flags[0]) {
+        if (!m->rb && create_solver(m) != fmi2OK) return fmi2Error;
+        if (rb_state_load(m->rb, at) != RB_OK) return fail(m, "%s", "FMU state: the integrator does not fit");
+    } else if (m->rb) {
+        rb_free(m->rb);
+        m->rb = NULL;
+    }
+    at += solver_size();
+    for (i = 0; i < N_STATE_BUFFERS; i++) {
+        if (flags[1 + i]) {
+            void **p = buffer_at(m, i);
+            if (!*p) *p = alloc(m, STATE_BUFFERS[i].bytes, 1);
+            if (!*p) return fail(m, "%s", "out of memory restoring the FMU state");
+            memcpy(*p, at, STATE_BUFFERS[i].bytes);
+        }
+        at += STATE_BUFFERS[i].bytes;
+    }
+    return fmi2OK;
+}
+
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) {
-    (void)s;
-    return fail((Model *)c, "%s", "fmi2GetFMUstate is not supported");
+    Model *m = (Model *)c;
+    unsigned char *buf;
+    if (!m || !s) return fmi2Error;
+    buf = *s ? (unsigned char *)*s : (unsigned char *)alloc(m, state_size(), 1);
+    if (!buf) return fail(m, "%s", "out of memory for the FMU state");
+    state_save(m, buf);
+    *s = buf;
+    return fmi2OK;
 }
+
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) {
-    (void)s;
-    return fail((Model *)c, "%s", "fmi2SetFMUstate is not supported");
+    Model *m = (Model *)c;
+    if (!m) return fmi2Error;
+    if (state_check(m, (const unsigned char *)s, state_size()) != fmi2OK) return fmi2Error;
+    return state_load(m, (const unsigned char *)s);
 }
+
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) {
-    (void)s;
-    return fail((Model *)c, "%s", "fmi2FreeFMUstate is not supported");
+    Model *m = (Model *)c;
+    if (!m || !s) return fmi2Error;
+    release(m, *s);
+    *s = NULL;
+    return fmi2OK;
 }
+
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n) {
-    (void)s;
-    (void)n;
-    return fail((Model *)c, "%s", "FMU state serialization is not supported");
+    if (!c || !s || !n) return fmi2Error;
+    *n = state_size();
+    return fmi2OK;
 }
+
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n) {
-    (void)s;
-    (void)b;
-    (void)n;
-    return fail((Model *)c, "%s", "FMU state serialization is not supported");
+    Model *m = (Model *)c;
+    if (!m || !s || !b) return fmi2Error;
+    if (n < state_size()) return fail(m, "%s", "fmi2SerializeFMUstate: the byte array is too small");
+    memcpy(b, s, state_size());
+    return fmi2OK;
 }
+
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate *s) {
-    (void)s;
-    (void)b;
-    (void)n;
-    return fail((Model *)c, "%s", "FMU state serialization is not supported");
+    Model *m = (Model *)c;
+    void *buf;
+    if (!m || !s) return fmi2Error;
+    if (state_check(m, (const unsigned char *)b, n) != fmi2OK) return fmi2Error;
+    buf = *s ? *s : alloc(m, state_size(), 1);
+    if (!buf) return fail(m, "%s", "out of memory for the FMU state");
+    memcpy(buf, b, state_size());
+    *s = buf;
+    return fmi2OK;
 }
 
 /* Forward directional derivative of (der(x), z) with respect to (x, u). */
@@ -621,7 +801,7 @@ fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t n
     if (!m || nx != (size_t)NX) return fmi2Error;
     if (NX > 0) memcpy(m->R + OFF_X, x, sizeof(double) * NX);
     invalidate(m);
-    return fmi2OK;
+    return report_nonfinite(m, OFF_X, OFF_XD, 0, "the importer set the state") ? fmi2Error : fmi2OK;
 }
 
 fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx) {
@@ -766,6 +946,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
             invalidate(m);
             m->state = ST_ERROR;
             logmsg(m, fmi2Error, "logStatusError", "integration failed at t = %.9g: %s", t, rb_strerror(code));
+            eval_all(m); /* names a derivative or output that is not finite there, if one is */
             return fmi2Error;
         }
     }

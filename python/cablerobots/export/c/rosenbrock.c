@@ -41,6 +41,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -755,5 +756,88 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
     }
     *tp = tend;
     s->h = h;
+    return RB_OK;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Solver state as bytes (the FMU state of the Co-Simulation wrapper)        */
+/* ------------------------------------------------------------------------ */
+/* Every pointer member of rb_solver, with the number of elements (in units of n, n*n or
+ * none) it points to.  rb_state_save writes the struct itself -- so every plain member
+ * (step size, controller history, statistics, settings) is covered without a list -- with
+ * these members cleared, then the arrays they point to.  A new pointer member must be added
+ * here (tests/test_fmu_state.py checks that every pointer member of the struct is listed). */
+typedef struct {
+    size_t offset;   /* of the pointer member */
+    size_t size;     /* of the pointer member itself */
+    size_t elem;     /* size of one element pointed to; 0: not an array of the solver's own */
+    int per_n;       /* elements per n */
+    int per_nn;      /* elements per n*n */
+} rb_member;
+
+#define RB_MEMBER_SIZE(field) sizeof(((rb_solver *)0)->field)
+#define RB_ARRAY(field, type, per_n, per_nn) \
+    {offsetof(rb_solver, field), RB_MEMBER_SIZE(field), sizeof(type), per_n, per_nn}
+#define RB_POINTER(field) {offsetof(rb_solver, field), RB_MEMBER_SIZE(field), 0, 0, 0}
+static const rb_member RB_POINTERS[] = {
+    RB_POINTER(atol), RB_POINTER(lsetup), RB_POINTER(lsolve),
+    RB_ARRAY(atol_default, double, 1, 0), RB_ARRAY(J, double, 0, 1), RB_ARRAY(LU, double, 0, 1),
+    RB_ARRAY(piv, int, 1, 0), RB_ARRAY(dfdt, double, 1, 0), RB_ARRAY(f0, double, 1, 0),
+    RB_ARRAY(k, double, RB_STAGES, 0), RB_ARRAY(ystage, double, 1, 0), RB_ARRAY(fstage, double, 1, 0),
+    RB_ARRAY(xnew, double, 1, 0), RB_ARRAY(xprev, double, 1, 0),
+};
+#define RB_N_POINTERS (sizeof RB_POINTERS / sizeof RB_POINTERS[0])
+
+static size_t rb_member_bytes(const rb_member *p, int n)
+{
+    size_t m = (size_t)(n > 0 ? n : 1);
+    return p->elem * ((size_t)p->per_n * m + (size_t)p->per_nn * m * m);
+}
+
+size_t rb_state_size(int n)
+{
+    size_t size = sizeof(rb_solver), i;
+    for (i = 0; i < RB_N_POINTERS; ++i)
+        size += rb_member_bytes(&RB_POINTERS[i], n);
+    return size;
+}
+
+void rb_state_save(const rb_solver *s, unsigned char *buf)
+{
+    size_t i, at = sizeof(rb_solver);
+    memcpy(buf, s, sizeof(rb_solver));
+    for (i = 0; i < RB_N_POINTERS; ++i) {
+        const rb_member *p = &RB_POINTERS[i];
+        size_t bytes = rb_member_bytes(p, s->n);
+        memset(buf + p->offset, 0, p->size);
+        if (bytes) {
+            const void *array;
+            memcpy(&array, (const unsigned char *)s + p->offset, sizeof array);
+            memcpy(buf + at, array, bytes);
+            at += bytes;
+        }
+    }
+}
+
+int rb_state_load(rb_solver *s, const unsigned char *buf)
+{
+    rb_solver keep;
+    size_t i, at = sizeof(rb_solver);
+    memcpy(&keep, buf, sizeof keep);
+    if (keep.n != s->n)
+        return RB_BAD_INPUT;
+    keep = *s;
+    memcpy(s, buf, sizeof(rb_solver));
+    for (i = 0; i < RB_N_POINTERS; ++i) {
+        const rb_member *p = &RB_POINTERS[i];
+        size_t bytes = rb_member_bytes(p, s->n);
+        memcpy((unsigned char *)s + p->offset, (const unsigned char *)&keep + p->offset, p->size);
+        if (bytes) {
+            void *array;
+            memcpy(&array, (const unsigned char *)s + p->offset, sizeof array);
+            memcpy(array, buf + at, bytes);
+            at += bytes;
+        }
+    }
     return RB_OK;
 }

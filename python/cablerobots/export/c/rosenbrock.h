@@ -22,6 +22,8 @@
 #ifndef CABLEROBOTS_ROSENBROCK_H
 #define CABLEROBOTS_ROSENBROCK_H
 
+#include <stddef.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -134,6 +136,16 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *t,
                double *x);
 
 const char *rb_strerror(int code);
+
+/* The whole solver state as bytes, for FMU state snapshots: the struct's plain members (step
+ * size, controller history, settings, statistics) and the contents of its work arrays.
+ * rb_state_save writes rb_state_size(s->n) bytes; rb_state_load restores them into a solver
+ * created with the same n (RB_BAD_INPUT otherwise), keeping its own pointers (arrays, atol,
+ * linear solver).  A new plain member is covered as it is; a new pointer member must be
+ * listed in RB_POINTERS (rosenbrock.c). */
+size_t rb_state_size(int n);
+void rb_state_save(const rb_solver *s, unsigned char *buf);
+int rb_state_load(rb_solver *s, const unsigned char *buf);
 
 /* Use lsetup/lsolve (see rb_lsetup_fn) instead of the built-in dense LU; both NULL restores
  * the dense LU.  Returns RB_OK, or RB_BAD_INPUT (s NULL, or only one of them given). */
