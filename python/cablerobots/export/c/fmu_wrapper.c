@@ -564,7 +564,7 @@ static size_t solver_size(void) { return NX > 0 ? rb_state_size(NX) : 0; }
 
 static size_t state_size(void) {
     size_t i, size = sizeof(state_header) + 1 + N_STATE_BUFFERS + sizeof(Model) + solver_size();
-    for (i = 0; i < N_STATE_BUFFERS; i++) size += STATE_BUFFERS[i].bytes;
+    for (i = 0; STATE_BUFFERS[i].bytes != 0; i++) size += STATE_BUFFERS[i].bytes;
     return size;
 }
 
@@ -585,13 +585,13 @@ static void state_save(Model *m, unsigned char *buf) {
     memcpy(at, m, sizeof(Model));
     /* no addresses in the bytes: the pointer members mean nothing to another instance */
     for (i = 0; i < N_INSTANCE_MEMBERS; i++) memset(at + INSTANCE_MEMBERS[i].offset, 0, INSTANCE_MEMBERS[i].size);
-    for (i = 0; i < N_STATE_BUFFERS; i++) memset(at + STATE_BUFFERS[i].offset, 0, sizeof(void *));
+    for (i = 0; STATE_BUFFERS[i].bytes != 0; i++) memset(at + STATE_BUFFERS[i].offset, 0, sizeof(void *));
     at += sizeof(Model);
     flags[0] = m->rb != NULL;
     if (m->rb) rb_state_save(m->rb, at);
     else memset(at, 0, solver_size());
     at += solver_size();
-    for (i = 0; i < N_STATE_BUFFERS; i++) {
+    for (i = 0; STATE_BUFFERS[i].bytes != 0; i++) {
         void *p = *buffer_at(m, i);
         flags[1 + i] = p != NULL;
         if (p) memcpy(at, p, STATE_BUFFERS[i].bytes);
@@ -627,7 +627,7 @@ static fmi2Status state_load(Model *m, const unsigned char *buf) {
     for (i = 0; i < N_INSTANCE_MEMBERS; i++)
         memcpy((unsigned char *)m + INSTANCE_MEMBERS[i].offset, (unsigned char *)keep + INSTANCE_MEMBERS[i].offset,
                INSTANCE_MEMBERS[i].size);
-    for (i = 0; i < N_STATE_BUFFERS; i++) *buffer_at(m, i) = *buffer_at(keep, i);
+    for (i = 0; STATE_BUFFERS[i].bytes != 0; i++) *buffer_at(m, i) = *buffer_at(keep, i);
     release(m, keep);
     at += sizeof(Model);
     if (flags[0]) {
@@ -638,7 +638,7 @@ static fmi2Status state_load(Model *m, const unsigned char *buf) {
         m->rb = NULL;
     }
     at += solver_size();
-    for (i = 0; i < N_STATE_BUFFERS; i++) {
+    for (i = 0; STATE_BUFFERS[i].bytes != 0; i++) {
         if (flags[1 + i]) {
             void **p = buffer_at(m, i);
             if (!*p) *p = alloc(m, STATE_BUFFERS[i].bytes, 1);
