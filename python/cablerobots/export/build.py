@@ -13,7 +13,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from ..errors import ExportError
-from .codegen import GeneratedSources
+from .codegen import GENERATED_HEADERS, SOURCE_FILES, WRAPPER_HEADERS, WRAPPER_SOURCES, GeneratedSources
 
 WRAPPER_DIR = Path(__file__).parent / "c"
 
@@ -113,7 +113,7 @@ def compile_shared_library(sources: GeneratedSources, optimisation: str = "-O2")
     include_dirs = [fmi_headers(), sources.directory, WRAPPER_DIR]
     common = ["-fPIC", "-std=gnu99", "-fvisibility=hidden", "-DCASADI_SYMBOL_EXPORT="]
     jobs = [(WRAPPER_DIR / name, [optimisation, *common], None)
-            for name in ("fmu_wrapper.c", "rosenbrock.c", "sparse_lu.c")]
+            for name in WRAPPER_SOURCES]
     jobs += [(c, [GENERATED_OPTIMISATION, *common], object_cache_dir()) for c in sources.c_files]
     jobs.sort(key=lambda job: -job[0].stat().st_size)  # the longest first
     with ThreadPoolExecutor(COMPILE_JOBS) as pool:
@@ -128,12 +128,28 @@ def compile_shared_library(sources: GeneratedSources, optimisation: str = "-O2")
     return out
 
 
+FMI_HEADERS = ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h")
+
+
+def source_files(sources: GeneratedSources) -> dict[str, Path]:
+    """What ``sources/`` of the FMU holds: every file the binary is compiled from (C99, no
+    CasADi or Python needed), the FMI 2.0 headers included, by its name in the archive."""
+    files = {name: WRAPPER_DIR / name for name in WRAPPER_SOURCES + WRAPPER_HEADERS}
+    files.update({name: sources.directory / name for name in SOURCE_FILES + GENERATED_HEADERS
+                  if name not in files})
+    files.update({name: fmi_headers() / name for name in FMI_HEADERS})
+    return files
+
+
 def pack_fmu(sources: GeneratedSources, library: Path, fmu_path: Path) -> Path:
-    """Zip modelDescription.xml and the binary; written to a temporary name, then renamed."""
+    """Zip modelDescription.xml, the binary and its C sources; written to a temporary name,
+    then renamed."""
     fmu_path.parent.mkdir(parents=True, exist_ok=True)
     partial = fmu_path.with_name(fmu_path.name + ".part")
     with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as archive:
         archive.write(sources.model_description, "modelDescription.xml")
         archive.write(library, f"binaries/{platform_folder()}/{sources.model_identifier}.so")
+        for name, path in source_files(sources).items():
+            archive.write(path, f"sources/{name}")
     os.replace(partial, fmu_path)
     return fmu_path

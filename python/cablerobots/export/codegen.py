@@ -15,7 +15,7 @@ import casadi as ca
 import numpy as np
 
 from .. import __version__
-from . import sparsity
+from . import description, sparsity
 from .frontend import RUMOCA_VERSION, Experiment
 from .translate import (
     ALGEBRAIC,
@@ -35,6 +35,15 @@ from .translate import (
 # by the held conditions of events (no value references).
 LAYOUT = (STATE, DERIVATIVE, "z", INPUT, PARAMETER, CALCULATED, CONSTANT, DISCRETE)
 SET_NONE, SET_PARAMETER, SET_INPUT, SET_START = 0, 1, 2, 3
+
+# The C sources of an FMU's binary, shipped in its sources/ folder and listed in <SourceFiles>:
+# the wrapper and the integrator (c/ of this package), the model's functions (generated here),
+# and the headers they include (the FMI 2.0 headers come from fmpy, see build.fmi_headers).
+WRAPPER_SOURCES = ("fmu_wrapper.c", "rosenbrock.c", "sparse_lu.c")
+WRAPPER_HEADERS = ("rosenbrock.h", "sparse_lu.h")
+GENERATED_SOURCES = ("model_funcs.c", "model_jac.c")
+GENERATED_HEADERS = ("model_funcs.h", "model_jac.h", "model_data.h")
+SOURCE_FILES = WRAPPER_SOURCES + GENERATED_SOURCES
 
 
 @dataclass
@@ -238,11 +247,13 @@ def _event_functions(model: OdeModel) -> list[ca.Function]:
 
 
 def generate(model: OdeModel, model_identifier: str, experiment: Experiment, directory: Path,
-             guid: str, fmi_type: str = "me_cs", linear_solver: str = "auto") -> GeneratedSources:
+             guid: str, fmi_type: str = "me_cs", linear_solver: str = "auto",
+             version: str | None = None) -> GeneratedSources:
     """Write model_funcs.c/.h, model_data.h and modelDescription.xml into ``directory``.
 
     ``linear_solver`` of the Co-Simulation integrator: "auto" (sparse LU when it pays, see
-    :func:`.sparsity.plan`), "sparse" or "dense"."""
+    :func:`.sparsity.plan`), "sparse" or "dense". ``version`` is the library's (the
+    ``version`` annotation of its top-level package)."""
     directory.mkdir(parents=True, exist_ok=True)
     functions, coloring = model_functions(model, jacobian="auto")
     lu = sparsity.plan(len(coloring.color), coloring.colind, coloring.row, linear_solver)
@@ -255,6 +266,7 @@ def generate(model: OdeModel, model_identifier: str, experiment: Experiment, dir
         for f in members:
             generator.add(f)
         generator.generate(str(directory) + "/")
+        _make_portable(directory / f"{name}.c")
         c_files.append(directory / f"{name}.c")
     header = directory / "model_funcs.h"
     header.write_text(header.read_text() + '#include "model_jac.h"\n')
@@ -264,7 +276,8 @@ def generate(model: OdeModel, model_identifier: str, experiment: Experiment, dir
     data += f"#define CR_RHS_FLOPS {flops['cr_rhs']}\n#define CR_JAC_FLOPS {flops['cr_jac']}\n"
     (directory / "model_data.h").write_text(data + guard + rest)
     description = directory / "modelDescription.xml"
-    description.write_text(_model_description(model, variables, model_identifier, guid, experiment, fmi_type))
+    description.write_text(_model_description(model, variables, model_identifier, guid, experiment,
+                                                fmi_type, version))
     return GeneratedSources(directory, model_identifier, guid, c_files, description,
                             sum(c.stat().st_size for c in c_files))
 
@@ -276,6 +289,16 @@ def arithmetic_operations(f: ca.Function) -> int:
         return -1
     skip = {ca.OP_INPUT, ca.OP_OUTPUT, ca.OP_CONST, ca.OP_ASSIGN, ca.OP_PARAMETER}
     return sum(1 for k in range(f.n_instructions()) if f.instruction_id(k) not in skip)
+
+
+def _make_portable(path: Path) -> None:
+    """CasADi writes ``casadi_copy(0, 0, 0+ i*0)`` for an empty repmat (no calculated
+    parameters): an integer passed as a pointer, which C99 forbids and GCC 14 refuses. It copies
+    nothing; drop it so the sources build with any C99 compiler."""
+    text = path.read_text()
+    fixed = text.replace("casadi_copy(0, 0, 0+ i*0);", "/* empty copy */")
+    if fixed != text:
+        path.write_text(fixed)
 
 
 def _c_double(value: float | None) -> str:
@@ -341,6 +364,7 @@ def _model_data(model: OdeModel, variables: list[ScalarVariable], identifier: st
         _c_array("unsigned char", "SETTABLE", settable),
         _c_array("char", "STATE_START_EXACT", ["1" if v.exact_start else "0" for v in states]),
         _c_array("double", "STATE_NOMINAL", [_c_double(abs(v.nominal) if v.nominal else 1.0) for v in states]),
+        _c_array("char* const", "VAR_NAME", [_c_string(v.name) for v in variables]),
         _c_array("char* const", "ASSERT_MESSAGE",
                  [_c_string(f"{a.message} ({a.where})") for a in model.assertions]),
         _c_array("int", "JAC_COLIND", [str(i) for i in coloring.colind]),
@@ -431,7 +455,7 @@ def _fmi_value(v: ScalarVariable, value: float | None):
 
 
 def _model_description(model: OdeModel, variables: list[ScalarVariable], identifier: str, guid: str,
-                       experiment: Experiment, fmi_type: str) -> str:
+                       experiment: Experiment, fmi_type: str, version: str | None = None) -> str:
     position = {id(v): k + 1 for k, v in enumerate(variables)}
     states = [v for v in variables if v.role == STATE]
     units = sorted({v.unit for v in variables if v.unit})
@@ -442,24 +466,25 @@ def _model_description(model: OdeModel, variables: list[ScalarVariable], identif
         + _attr("modelName", model.name)
         + _attr("guid", guid)
         + _attr("description", model.description or None)
+        + _attr("version", version)
         + _attr("generationTool",
                 f"CableRobots {__version__} builtin exporter (rumoca {RUMOCA_VERSION}, CasADi {ca.__version__})")
         + _attr("variableNamingConvention", "structured")
         + _attr("numberOfEventIndicators", str(model.events.n_indicators if model.events else 0))
         + ">"
     )
+    capabilities = ('providesDirectionalDerivative="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" '
+                    'canNotUseMemoryManagementFunctions="false"')
+    source_files = ["    <SourceFiles>", *[f'      <File name="{name}"/>' for name in SOURCE_FILES], "    </SourceFiles>"]
     if fmi_type in ("me", "me_cs"):
-        out.append(f'  <ModelExchange modelIdentifier="{identifier}" providesDirectionalDerivative="true" '
-                   'canGetAndSetFMUstate="false" canNotUseMemoryManagementFunctions="false"/>')
+        out.append(f'  <ModelExchange modelIdentifier="{identifier}" {capabilities}>')
+        out += source_files + ["  </ModelExchange>"]
     if fmi_type in ("cs", "me_cs"):
-        out.append(f'  <CoSimulation modelIdentifier="{identifier}" providesDirectionalDerivative="true" '
+        out.append(f'  <CoSimulation modelIdentifier="{identifier}" {capabilities} '
                    'canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" '
-                   'maxOutputDerivativeOrder="0" canGetAndSetFMUstate="false" '
-                   'canNotUseMemoryManagementFunctions="false"/>')
-    if units:
-        out.append("  <UnitDefinitions>")
-        out += [f"    <Unit{_attr('name', u)}/>" for u in units]
-        out.append("  </UnitDefinitions>")
+                   'maxOutputDerivativeOrder="0">')
+        out += source_files + ["  </CoSimulation>"]
+    out += description.unit_definitions(units, _attr)
     if any(x is not None for x in (experiment.start_time, experiment.stop_time, experiment.tolerance,
                                     experiment.interval)):
         out.append("  <DefaultExperiment" + _attr("startTime", experiment.start_time)
@@ -485,24 +510,18 @@ def _model_description(model: OdeModel, variables: list[ScalarVariable], identif
         out.append("    </ScalarVariable>")
     out.append("  </ModelVariables>")
     out.append("  <ModelStructure>")
+    dependencies = description.dependencies(model, position)
     outputs = [v for v in variables if v.role == OUTPUT or v.is_output]
-    if outputs:
-        out.append("    <Outputs>")
-        out += [f'      <Unknown index="{position[id(v)]}"/>' for v in outputs]
-        out.append("    </Outputs>")
     derivatives = sorted((v for v in variables if v.role == DERIVATIVE), key=lambda v: v.state_index)
-    if derivatives:
-        out.append("    <Derivatives>")
-        out += [f'      <Unknown index="{position[id(v)]}"/>' for v in derivatives]
-        out.append("    </Derivatives>")
-    initial_unknowns = [v for v in variables
-                        if v.role in (OUTPUT, DERIVATIVE, CALCULATED) or v.is_output
-                        or (v.role == STATE and not v.exact_start)]
-    if initial_unknowns:
-        out.append("    <InitialUnknowns>")
-        out += [f'      <Unknown index="{position[id(v)]}"/>'
-                for v in sorted(initial_unknowns, key=lambda v: position[id(v)])]
-        out.append("    </InitialUnknowns>")
+    initial_unknowns = sorted((v for v in variables if v.role in (OUTPUT, DERIVATIVE, CALCULATED) or v.is_output
+                               or (v.role == STATE and not v.exact_start)), key=lambda v: position[id(v)])
+    for kind, unknowns in (("Outputs", outputs), ("Derivatives", derivatives), ("InitialUnknowns", initial_unknowns)):
+        if unknowns:
+            out.append(f"    <{kind}>")
+            out += [f'      <Unknown index="{position[id(v)]}"'
+                    f'{description.dependency_attribute(dependencies.get((kind, position[id(v)])))}/>'
+                    for v in unknowns]
+            out.append(f"    </{kind}>")
     out.append("  </ModelStructure>")
     out.append("</fmiModelDescription>")
     return "\n".join(out) + "\n"
