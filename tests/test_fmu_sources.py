@@ -30,7 +30,8 @@ def _sources(fmu: Path) -> tuple[list[str], list[str]]:
     with zipfile.ZipFile(fmu) as archive:
         shipped = sorted(n[len("sources/"):] for n in archive.namelist() if n.startswith("sources/"))
         root = etree.fromstring(archive.read("modelDescription.xml"))
-    sets = [[f.get("name") for f in root.findall(f"{kind}/SourceFiles/File")] for kind in ("ModelExchange", "CoSimulation")]
+    sets = [[f.get("name") for f in root.findall(f"{kind}/SourceFiles/File")]
+            for kind in ("ModelExchange", "CoSimulation")]
     assert sets[0] and sets[0] == sets[1]  # ME and CS list the same files
     assert read_model_description(str(fmu)).buildConfigurations[0].sourceFileSets[0].sourceFiles == sets[0]
     return shipped, sets[0]

@@ -475,7 +475,8 @@ def _model_description(model: OdeModel, variables: list[ScalarVariable], identif
     )
     capabilities = ('providesDirectionalDerivative="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" '
                     'canNotUseMemoryManagementFunctions="false"')
-    source_files = ["    <SourceFiles>", *[f'      <File name="{name}"/>' for name in SOURCE_FILES], "    </SourceFiles>"]
+    source_files = ["    <SourceFiles>", *[f'      <File name="{name}"/>' for name in SOURCE_FILES],
+                    "    </SourceFiles>"]
     if fmi_type in ("me", "me_cs"):
         out.append(f'  <ModelExchange modelIdentifier="{identifier}" {capabilities}>')
         out += source_files + ["  </ModelExchange>"]

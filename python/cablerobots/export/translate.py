@@ -688,7 +688,7 @@ class Translator:
             if (c, 0) in states:
                 var = by_name[z.name()]
                 var.role, var.exact_start = STATE, False
-                self.variables.append(ScalarVariable(f"der({z.name()})", DERIVATIVE, unit=_der_unit(var.unit)))
+                self.variables.append(ScalarVariable(f"der({z.name()})", DERIVATIVE, unit=derivative_unit(var.unit)))
                 new_x.append(z), new_xd.append(chains[c].syms[1])
                 new_xs.append(ca.SX.sym(f"start({z.name()})")), new_start.append(start)
             else:
