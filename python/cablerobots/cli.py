@@ -19,6 +19,8 @@ def cmd_export(args: argparse.Namespace) -> int:
 
     report = export_fmu_report(args.library, args.model, args.out, backend=args.backend,
                                fmi_type=args.fmi_type, progress=_say if args.verbose else None)
+    if args.verbose and not report.rebuilt:
+        _say(f"{report.fmu} is up to date: another export built it while this one waited")
     print(report.fmu)
     return 0
 

@@ -1,22 +1,46 @@
-"""Run FMUs with fmpy: Model Exchange (fmpy's CVode) and Co-Simulation (the FMU's solver).
+"""Run FMUs with fmpy: Model Exchange (CVode) and Co-Simulation (the FMU's own solver).
 
 Results come back as pandas DataFrames with a ``time`` column. FMU log messages are kept,
-so a failure is reported as one line that names its cause.
+so a failure is reported as one line that names its cause and the simulated time reached.
+
+:func:`simulate` is safe to call from several threads and processes at once: every call
+extracts the FMU to a folder of its own, makes its own instance, solver and log, and
+changes nothing of fmpy. The fixes to fmpy 0.3.32 it needs live in subclasses of fmpy's
+classes that are handed to fmpy explicitly:
+
+- ME: fmpy's CVode right-hand side never applies the inputs (CVode would integrate with the
+  input of the last output point); :class:`_CVode` applies the continuous inputs at every
+  evaluation. Model Exchange runs through :func:`_simulate_me`, fmpy's FMI 2.0 event loop
+  (state, time, step and input events) with that solver, which also takes more internal
+  steps per output interval than fmpy's 500 and the FMU's exact Jacobian (directional
+  derivatives) instead of finite differences: stiff cables released from an unstretched
+  start made fmpy's settings fail ("mxstep steps taken before reaching tout").
+- CS: fmpy sizes its input-derivative buffer for 9 inputs whatever their number, and takes
+  the slope behind the communication point; ``FMU2SlaveRun`` sets the slope of the input
+  segment ahead of each step itself.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+import itertools
+import shutil
+from math import isclose
+import threading
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
+from ctypes import CFUNCTYPE, POINTER, addressof, byref, c_double, c_int, c_uint, c_void_p, cast
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from .errors import InputError, SimulationError
+from .errors import CableRobotsError, InputError, SimulationError
 
 MODES = {"me": "ModelExchange", "cs": "CoSimulation"}
+# CVode's internal steps allowed between two output points (fmpy: 500). Stiff cables, slack
+# and snap-taut transitions need many small steps; the limit only stops a run that is stuck.
+MAX_SOLVER_STEPS = 200_000
 
 
 @dataclass
@@ -29,11 +53,23 @@ class FmuVariable:
     description: str | None
 
 
-def variables(fmu: str | Path) -> dict[str, FmuVariable]:
-    """The FMU's scalar variables by name."""
+def read_description(fmu: str | Path):
+    """fmpy's model description of ``fmu``; a missing or broken file is an :class:`InputError`."""
     from fmpy import read_model_description
 
-    md = read_model_description(str(fmu))
+    fmu = Path(fmu)
+    if not fmu.is_file():
+        raise InputError(f"FMU {fmu} does not exist (build it with cablerobots export or cablerobots fmus)")
+    try:
+        return read_model_description(str(fmu))
+    except Exception as err:  # zipfile.BadZipFile, KeyError (no modelDescription.xml), XML errors
+        reason = (str(err).splitlines() or [type(err).__name__])[0]
+        raise InputError(f"{fmu} is not a readable FMU ({reason}); rebuild it") from None
+
+
+def variables(fmu: str | Path) -> dict[str, FmuVariable]:
+    """The FMU's scalar variables by name."""
+    md = read_description(fmu)
     out = {}
     for v in md.modelVariables:
         start = None
@@ -46,18 +82,6 @@ def variables(fmu: str | Path) -> dict[str, FmuVariable]:
     return out
 
 
-class _LogCollector:
-    """fmpy logger callback that keeps the FMU's messages."""
-
-    def __init__(self) -> None:
-        self.messages: list[str] = []
-
-    def __call__(self, component, instance, status, category, message) -> None:
-        text = message.decode("utf-8", "replace") if isinstance(message, bytes) else str(message)
-        if status >= 2:  # fmi2Warning = 1; keep errors (and worse)
-            self.messages.append(text)
-
-
 def input_signal(time: np.ndarray, columns: Mapping[str, np.ndarray]) -> np.ndarray:
     """A structured array for fmpy's ``input`` argument."""
     dtype = [("time", np.float64)] + [(name, np.float64) for name in columns]
@@ -68,57 +92,339 @@ def input_signal(time: np.ndarray, columns: Mapping[str, np.ndarray]) -> np.ndar
     return signal
 
 
+# --- FMU log messages --------------------------------------------------------------------
+# fmpy's native logger proxy (it formats the variadic message) keeps ONE logger for the
+# whole process. So every instance made here logs through the same never-freed callback,
+# which hands each message to the collector of its instance, found by the instance's
+# componentEnvironment.
+
+class _LogCollector:
+    """Keeps one instance's error messages (fmi2Error and worse)."""
+
+    def __init__(self) -> None:
+        self.messages: list[str] = []
+
+    def __call__(self, component, instance, status, category, message) -> None:
+        text = message.decode("utf-8", "replace") if isinstance(message, bytes) else str(message)
+        if status >= 2:  # fmi2Warning = 1; keep errors (and worse)
+            self.messages.append(text)
+
+
+_COLLECTORS: dict[int, _LogCollector] = {}
+_COLLECTORS_LOCK = threading.Lock()
+_COLLECTOR_KEYS = itertools.count(1)
+# fmpy's FMU constructor changes the working directory while it loads the shared library.
+_LOAD_LOCK = threading.Lock()
+
+
+def _route_log(environment, instance, status, category, message) -> None:
+    collector = _COLLECTORS.get(environment or 0)
+    if collector is not None:
+        collector(environment, instance, status, category, message)
+    else:  # an instance made elsewhere with fmpy's default callbacks: print as fmpy does
+        from fmpy.fmi1 import printLogMessage
+
+        printLogMessage(environment, instance, status, category, message)
+
+
+def _callbacks(key: int):
+    from fmpy import calloc, free
+    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
+                           fmi2CallbackLoggerTYPE)
+    from fmpy.logging import addLoggerProxy
+
+    global _NATIVE_CALLBACKS
+    if _NATIVE_CALLBACKS is None:  # made once, kept for the life of the process
+        _NATIVE_CALLBACKS = (fmi2CallbackLoggerTYPE(_route_log), fmi2CallbackAllocateMemoryTYPE(calloc),
+                             fmi2CallbackFreeMemoryTYPE(free))
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger, callbacks.allocateMemory, callbacks.freeMemory = _NATIVE_CALLBACKS
+    callbacks.componentEnvironment = key
+    addLoggerProxy(byref(callbacks))
+    return callbacks
+
+
+_NATIVE_CALLBACKS = None
+
+
+# --- fmpy classes with the input fixes ---------------------------------------------------
+
+def _slope_ahead(time: float, t: np.ndarray, table: np.ndarray) -> np.ndarray:
+    """Slope of the piecewise linear signal on the segment that starts at or after ``time``."""
+    ahead = int(np.searchsorted(t, time + 1e-9 * max(1.0, abs(time)), side="right"))
+    if 0 < ahead < t.size and t[ahead] > t[ahead - 1]:
+        return (table[:, ahead] - table[:, ahead - 1]) / (t[ahead] - t[ahead - 1])
+    return np.zeros(table.shape[0])
+
+
+def _fmpy_classes():
+    """``(FMU2ModelRun, FMU2SlaveRun)``: fmpy's FMU2Model and FMU2Slave with what a run here needs."""
+    from fmpy.fmi2 import FMU2Model, FMU2Slave
+
+    class FMU2ModelRun(FMU2Model):  # fmpy finds its functions by the 'FMU2' class-name prefix
+        time_reached = 0.0
+
+    class FMU2SlaveRun(FMU2Slave):
+        """Sets the slope of the continuous inputs ahead of each step when ``slopes`` is given
+        (fmpy's ``Input`` of the run)."""
+
+        time_reached = 0.0
+        slopes = None
+
+        def doStep(self, currentCommunicationPoint, communicationStepSize, noSetFMUStatePriorToCurrentPoint=True):
+            self.time_reached = currentCommunicationPoint
+            if self.slopes is not None and self.slopes.t is not None and self.slopes.t.size > 1:
+                for info in self.slopes.continuous:
+                    slope = _slope_ahead(currentCommunicationPoint, self.slopes.t, info.table)
+                    self.setRealInputDerivatives(list(info.vrs), [1] * len(info.vrs), list(slope))
+            super().doStep(currentCommunicationPoint, communicationStepSize, noSetFMUStatePriorToCurrentPoint)
+            self.time_reached = currentCommunicationPoint + communicationStepSize
+
+    return FMU2ModelRun, FMU2SlaveRun
+
+
 @contextmanager
-def _fmpy_input_fixes(mode: str, interpolate: bool):
-    """Work around two input bugs of fmpy 0.3.32 while one simulation runs:
+def _instance(fmu: Path, md, mode: str, log: _LogCollector) -> Iterator:
+    """An instantiated FMU of this run alone, extracted to its own folder; freed afterwards."""
+    from fmpy import extract
 
-    - ME: its CVode right-hand side never applies the inputs, so CVode integrates with the
-      input of the last output point (errors of several percent for a ramp); the
-      subclass applies the continuous inputs at every evaluation time;
-    - CS: it allocates 9 input-derivative slots whatever the number of inputs, so
-      set_input_derivatives fails ("Can only assign sequence of same size") unless there
-      are exactly 9; the subclass sizes the buffer to the inputs. Its derivative is also
-      the slope behind the communication point (zero at the first sample), where a step
-      that starts there needs the slope ahead of it.
-    """
-    from fmpy import simulation, sundials
+    interface = md.modelExchange if mode == "me" else md.coSimulation
+    if interface is None:
+        kind = "Model Exchange" if mode == "me" else "Co-Simulation"
+        raise InputError(f"{fmu.name} has no {kind} interface (export it with --fmi-type me_cs)")
+    try:
+        unzipped = extract(str(fmu))
+    except Exception as err:
+        raise InputError(f"{fmu} cannot be extracted ({err}); rebuild it") from None
+    key = next(_COLLECTOR_KEYS)
+    with _COLLECTORS_LOCK:
+        _COLLECTORS[key] = log
+    instance = None
+    try:
+        model_class, slave_class = _fmpy_classes()
+        with _LOAD_LOCK:
+            instance = (model_class if mode == "me" else slave_class)(
+                guid=md.guid, unzipDirectory=unzipped, modelIdentifier=interface.modelIdentifier,
+                instanceName=f"{interface.modelIdentifier}-{key}")
+        instance.instantiate(callbacks=_callbacks(key))
+        yield instance
+    finally:
+        if instance is not None:
+            try:
+                if instance.component:
+                    instance.freeInstance()
+                else:
+                    instance.freeLibrary()
+            except Exception:  # already failing: the error that matters is being raised
+                pass
+        with _COLLECTORS_LOCK:
+            _COLLECTORS.pop(key, None)
+        shutil.rmtree(unzipped, ignore_errors=True)
 
-    base_input = simulation.Input
 
-    class Input(base_input):
-        def __init__(self, *args, **kwargs):
-            super().__init__(*args, **kwargs)
-            self.continuous = [info._replace(derivatives=(type(info.values)._type_ * len(info.vrs))())
-                               for info in self.continuous]
+def _cvode_class():
+    """fmpy's CVodeSolver that applies the inputs in the right-hand side, keeps the first
+    failure of a callback (a Python exception would otherwise be printed and ignored), may
+    take more steps, and may use the FMU's Jacobian."""
+    from fmpy.sundials import CV_ROOT_RETURN, CVode, CVodeGetRootInfo, CVodeSolver, N_Vector, NV_DATA_S
+    from fmpy.sundials.libraries import sundials_cvode, sundials_sunmatrixdense
+    from fmpy.sundials.sundials_matrix import SUNMatrix
+    from fmpy.sundials.sundials_types import realtype
 
-        @staticmethod
-        def interpolate(time, t, table, discrete=False, after_event=False):
-            values, slope = base_input.interpolate(time, t, table, discrete, after_event)
-            if discrete or t.size < 2:
-                return values, slope
-            ahead = int(np.searchsorted(t, time + 1e-9 * max(1.0, abs(time)), side="right"))
-            if 0 < ahead < t.size and t[ahead] > t[ahead - 1]:
-                slope = (table[:, ahead] - table[:, ahead - 1]) / (t[ahead] - t[ahead - 1])
-            else:
-                slope = np.zeros(table.shape[0])
-            return values, slope
+    jacobian_type = CFUNCTYPE(c_int, realtype, N_Vector, N_Vector, SUNMatrix, c_void_p, N_Vector, N_Vector, N_Vector)
+    set_jacobian = sundials_cvode["CVodeSetJacFn"]  # [] makes a new function object: no shared argtypes
+    set_jacobian.argtypes, set_jacobian.restype = [c_void_p, jacobian_type], c_int
+    matrix_data = sundials_sunmatrixdense["SUNDenseMatrix_Data"]
+    matrix_data.argtypes, matrix_data.restype = [SUNMatrix], POINTER(realtype)
 
-    base_solver = sundials.CVodeSolver
+    class _CVode(CVodeSolver):
+        def __init__(self, model, md, inputs, start_time: float, stop_time: float, relative_tolerance: float,
+                     jacobian: bool):
+            self.failure: tuple[float, BaseException] | None = None
+            self.input_event_time = -np.inf
+            super().__init__(
+                nx=md.numberOfContinuousStates, nz=md.numberOfEventIndicators,
+                get_x=model.getContinuousStates, set_x=model.setContinuousStates, get_dx=model.getDerivatives,
+                get_z=model.getEventIndicators, get_nominals=model.getNominalsOfContinuousStates,
+                set_time=model.setTime, input=inputs, startTime=start_time,
+                maxStep=(stop_time - start_time) / 50.0, relativeTolerance=relative_tolerance,
+                maxNumSteps=MAX_SOLVER_STEPS)
+            if jacobian and not self.discrete and md.derivatives:
+                self._use_jacobian(model, md)
 
-    class CVodeSolver(base_solver):
-        def f(self, t, y, ydot, user_data):
+        def _fail(self, t: float, err: BaseException) -> int:
+            if self.failure is None:
+                self.failure = (t, err)
+            return -1  # unrecoverable: CVode stops and step() reports the failure
+
+        def _apply(self, t, y) -> None:
             self.set_time(t)
-            self.input.apply(t, discrete=False)
-            return super().f(t, y, ydot, user_data)
+            self.input.apply(t, discrete=False, after_event=t <= self.input_event_time)
+            if not self.discrete:
+                self.set_x(NV_DATA_S(y), self.nx)
+
+        def f(self, t, y, ydot, user_data):
+            try:
+                self._apply(t, y)
+                if self.discrete:
+                    np.ctypeslib.as_array(NV_DATA_S(ydot), (self.nx,))[:] = 0.0
+                else:
+                    self.get_dx(NV_DATA_S(ydot), self.nx)
+                return 0
+            except BaseException as err:  # KeyboardInterrupt included: reported after CVode returns
+                return self._fail(t, err)
+
+        def g(self, t, y, gout, user_data):
+            try:
+                self._apply(t, y)
+                self.input.apply(t, continuous=False)
+                self.get_z(gout, self.nz)
+                return 0
+            except BaseException as err:
+                return self._fail(t, err)
+
+        def _use_jacobian(self, model, md) -> None:
+            nx = self.nx
+            self._model = model
+            self._unknowns = (c_uint * nx)(*[d.variable.valueReference for d in md.derivatives])
+            self._knowns = (c_uint * nx)(*[d.variable.derivative.valueReference for d in md.derivatives])
+            self._seed = (c_double * nx)()
+            self.jacobian_ = jacobian_type(self.jacobian)
+            if set_jacobian(self.cvode_mem, self.jacobian_) != 0:
+                raise SimulationError("CVode refused the FMU's Jacobian")
+
+        def jacobian(self, t, y, fy, matrix, user_data, tmp1, tmp2, tmp3):
+            """Dense df/dx, one column per directional derivative of the FMU (column-major)."""
+            try:
+                self._apply(t, y)
+                nx, model, seed = self.nx, self._model, self._seed
+                first = addressof(matrix_data(matrix).contents)
+                for j in range(nx):
+                    seed[j] = 1.0
+                    column = cast(first + j * nx * 8, POINTER(c_double))
+                    model.fmi2GetDirectionalDerivative(model.component, self._unknowns, nx, self._knowns, nx,
+                                                       seed, column)
+                    seed[j] = 0.0
+                return 0
+            except BaseException as err:
+                return self._fail(t, err)
+
+        def step(self, t, t_next):
+            if not self.discrete:
+                self.get_x(self.px, self.nx)
+            t_ret = realtype(0.0)
+            flag = CVode(self.cvode_mem, t_next, self.x, byref(t_ret), 1)  # CV_NORMAL
+            if not self.discrete:
+                self.set_x(self.px, self.nx)
+            roots = np.zeros(self.nz, dtype=np.int32)
+            if self.failure is not None:
+                raise _SolverFailure(*self.failure)
+            if flag == CV_ROOT_RETURN:
+                CVodeGetRootInfo(self.cvode_mem, np.ctypeslib.as_ctypes(roots))
+            elif flag < 0:
+                message = self.error_info[3] if self.error_info else f"CVode flag {flag}"
+                raise _SolverFailure(t_ret.value, RuntimeError(f"CVode: {message}"))
+            return flag > 0, roots, t_ret.value
+
+    return _CVode
+
+
+class _SolverFailure(Exception):
+    def __init__(self, time: float, cause: BaseException):
+        super().__init__(time, cause)
+        self.time, self.cause = time, cause
+
+
+def _simulate_me(model, md, signal, start_values: dict, start_time: float, stop_time: float,
+                 output: list[str] | None, output_interval: float, relative_tolerance: float,
+                 step_finished: Callable | None, jacobian: bool):
+    """fmpy's FMI 2.0 Model Exchange loop (``fmpy.simulation.simulateME``, record_events=True)
+    with :func:`_cvode_class`'s solver."""
+    from fmpy.simulation import (Input, Recorder, apply_start_values, settable_in_initialization_mode,
+                                 settable_in_instantiated)
+
+    model.setupExperiment(startTime=start_time, stopTime=stop_time)
+    inputs = Input(model, md, signal)
+    remaining = apply_start_values(model, md, dict(start_values), settable=settable_in_instantiated)
+    model.enterInitializationMode()
+    apply_start_values(model, md, remaining, settable=settable_in_initialization_mode)
+    inputs.apply(start_time)
+    model.exitInitializationMode()
+
+    def update_discrete_states():
+        needed, terminate = True, False
+        while needed and not terminate:
+            needed, terminate, _, _, defined, next_time = model.newDiscreteStates()
+        return terminate, defined, next_time
+
+    terminate, next_event_defined, next_event_time = update_discrete_states()
+    if terminate:
+        raise _SolverFailure(start_time, RuntimeError("the model requested termination during initialisation"))
+    model.enterContinuousTimeMode()
+
+    solver = _cvode_class()(model, md, inputs, start_time, stop_time, relative_tolerance, jacobian)
+    recorder = Recorder(fmu=model, modelDescription=md, variableNames=output, interval=output_interval)
+    time, n_steps = start_time, 0
+    try:
+        while True:
+            recorder.sample(time)
+            if time > stop_time or isclose(time, stop_time):
+                break
+            next_regular = start_time + (n_steps + 1) * output_interval
+            next_point = next_regular
+            next_input_event = inputs.nextEvent(time)
+            if next_point > next_input_event and not isclose(next_point, next_input_event):
+                next_point = next_input_event
+            if next_event_defined and next_point > next_event_time and not isclose(next_point, next_event_time):
+                next_point = next_event_time
+            if next_point > stop_time and not isclose(next_point, stop_time):
+                next_point = stop_time
+            input_event = isclose(next_point, next_input_event)
+            time_event = next_event_defined and isclose(next_point, next_event_time)
+
+            state_event, _, time = solver.step(time, next_point)
+            model.time_reached = time
+            model.setTime(time)
+            inputs.apply(time, discrete=False)
+            if isclose(time, next_regular):
+                n_steps += 1
+            step_event = False
+            if md.modelExchange.needsCompletedIntegratorStep:
+                step_event, terminate = model.completedIntegratorStep()
+                if terminate:
+                    break
+            if input_event or time_event or state_event or step_event:
+                recorder.sample(time, force=True)
+                model.enterEventMode()
+                if input_event:
+                    inputs.apply(time=time, after_event=True)
+                    solver.input_event_time = time
+                terminate, next_event_defined, next_event_time = update_discrete_states()
+                if terminate:
+                    break
+                model.enterContinuousTimeMode()
+                solver.reset(time)
+            if step_finished is not None and not step_finished(time, recorder):
+                break
+        model.terminate()
+    finally:
+        del solver
+    return recorder.result()
+
+
+def _simulate_cs(slave, md, unzipped: Path, signal, start_values: dict, stop_time: float | None,
+                 output: list[str] | None, output_interval: float | None, relative_tolerance: float | None,
+                 step_finished: Callable | None, interpolate: bool):
+    """fmpy's Co-Simulation loop on our instance; ``FMU2SlaveRun`` sets the input slopes."""
+    from fmpy import simulate_fmu
+    from fmpy.simulation import Input
 
     if interpolate:
-        simulation.Input = Input
-    if mode == "me":
-        sundials.CVodeSolver = CVodeSolver
-    try:
-        yield
-    finally:
-        simulation.Input, sundials.CVodeSolver = base_input, base_solver
+        slave.slopes = Input(slave, md, signal)
+    return simulate_fmu(str(unzipped), validate=False, fmi_type="CoSimulation", stop_time=stop_time,
+                        start_values=start_values, input=signal, output=output, output_interval=output_interval,
+                        relative_tolerance=relative_tolerance, step_finished=step_finished,
+                        model_description=md, fmu_instance=slave)
 
 
 def _check_start_values(fmu: Path, md, start_values: Mapping[str, float]) -> None:
@@ -126,7 +432,7 @@ def _check_start_values(fmu: Path, md, start_values: Mapping[str, float]) -> Non
     if not start_values:
         return
     found = {v.name: v for v in md.modelVariables}
-    for name in start_values:
+    for name, value in start_values.items():
         v = found.get(name)
         if v is None:
             raise InputError(f"{fmu.name} has no variable {name!r} to set a start value for")
@@ -134,10 +440,28 @@ def _check_start_values(fmu: Path, md, start_values: Mapping[str, float]) -> Non
                 or (v.variability != "constant" and v.initial in ("exact", "approx"))):
             raise InputError(f"start value of {name} cannot be set: it is a {v.causality} "
                              f"{v.variability} variable of {fmu.name} (initial={v.initial})")
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            raise InputError(f"start value of {name} is not a number: {value!r}") from None
+        if not np.isfinite(number):
+            raise InputError(f"start value of {name} is not finite: {value}")
 
 
 def _can_interpolate_inputs(md) -> bool:
     return bool(md.coSimulation and md.coSimulation.canInterpolateInputs)
+
+
+def _output_interval(md, mode: str, start: float, stop: float, requested: float | None) -> float | None:
+    if requested is not None:
+        if not (np.isfinite(requested) and requested > 0):
+            raise InputError(f"output interval must be a positive number of seconds, got {requested}")
+        return float(requested)
+    if mode == "cs":
+        return None  # fmpy's choice from the FMU's default experiment
+    from fmpy.util import auto_interval
+
+    return auto_interval(stop - start)
 
 
 def simulate(
@@ -151,46 +475,67 @@ def simulate(
     output_interval: float | None = None,
     relative_tolerance: float | None = None,
     progress: Callable[[float], None] | None = None,
+    jacobian: bool = True,
 ) -> pd.DataFrame:
     """Simulate ``fmu`` in ``mode`` 'me' or 'cs'; returns the recorded variables.
 
     ``outputs`` defaults to the FMU's outputs; ``inputs`` is a structured array as made by
     :func:`input_signal`; ``progress`` is called with the simulation time at every output.
+    ME integrates with CVode (BDF) at ``relative_tolerance`` (default 1e-5, or the FMU's
+    default experiment), with the FMU's Jacobian unless ``jacobian`` is False. A failure
+    raises :class:`SimulationError` naming the FMU's message and the time reached.
+    Safe to call from several threads at once.
     """
-    from fmpy import read_model_description, simulate_fmu
-
     if mode not in MODES:
         raise InputError(f"unknown simulation mode {mode!r} (choose me or cs)")
     fmu = Path(fmu)
-    if not fmu.is_file():
-        raise InputError(f"FMU {fmu} does not exist")
-    for name, value in (start_values or {}).items():
-        if not np.isfinite(float(value)):
-            raise InputError(f"start value of {name} is not finite: {value}")
-    md = read_model_description(str(fmu))  # once: large models have thousands of variables
-    _check_start_values(fmu, md, start_values or {})
+    md = read_description(fmu)  # once: large models have thousands of variables
+    start_values = dict(start_values or {})
+    _check_start_values(fmu, md, start_values)
+    experiment = md.defaultExperiment
+    start_time = float(experiment.startTime) if experiment and experiment.startTime is not None else 0.0
+    if stop_time is None:
+        stop_time = float(experiment.stopTime) if experiment and experiment.stopTime is not None else start_time + 1.0
+    if not (np.isfinite(stop_time) and stop_time > start_time):
+        raise InputError(f"stop time must be a number above the start time {start_time:g} s, got {stop_time}")
+    if relative_tolerance is None and mode == "me":  # CS: the FMU's own default
+        relative_tolerance = float(experiment.tolerance) if experiment and experiment.tolerance else 1e-5
+    if relative_tolerance is not None and not (np.isfinite(relative_tolerance) and 0 < relative_tolerance < 1):
+        raise InputError(f"relative tolerance must be in (0, 1), got {relative_tolerance}")
+    interval = _output_interval(md, mode, start_time, stop_time, output_interval)
+    output = list(outputs) if outputs is not None else None
+    step_finished = None if progress is None else (lambda time, recorder: progress(time) or True)
     log = _LogCollector()
-    # Co-Simulation: hand the FMU the slopes of the (piecewise linear) inputs where it can
-    # use them, so CS integrates the same input signal as ME instead of a step-wise hold.
-    interpolate = mode == "cs" and inputs is not None and _can_interpolate_inputs(md)
-    try:
-        with _fmpy_input_fixes(mode, interpolate):
-            result = simulate_fmu(
-                str(fmu),
-                fmi_type=MODES[mode],
-                stop_time=stop_time,
-                start_values=dict(start_values or {}),
-                input=inputs,
-                output=list(outputs) if outputs is not None else None,
-                output_interval=output_interval,
-                relative_tolerance=relative_tolerance,
-                set_input_derivatives=interpolate,
-                step_finished=None if progress is None else (lambda time, recorder: progress(time) or True),
-                logger=log,
-                validate=False,
-                model_description=md,
-            )
-    except Exception as err:  # fmpy raises plain Exceptions for FMI errors
-        reason = log.messages[-1] if log.messages else (str(err).splitlines() or [type(err).__name__])[0]
-        raise SimulationError(f"{fmu.name} ({mode}): {reason}") from None
+    with _instance(fmu, md, mode, log) as instance:
+        try:
+            if mode == "me":
+                result = _simulate_me(instance, md, inputs, start_values, start_time, stop_time, output, interval,
+                                      relative_tolerance, step_finished, jacobian)
+            else:
+                interpolate = inputs is not None and _can_interpolate_inputs(md)
+                result = _simulate_cs(instance, md, Path(instance.unzipDirectory), inputs, start_values, stop_time,
+                                      output, interval, relative_tolerance, step_finished, interpolate)
+        except _SolverFailure as failure:
+            if isinstance(failure.cause, KeyboardInterrupt):
+                raise KeyboardInterrupt from None
+            raise _simulation_error(fmu, mode, log, failure.cause, failure.time) from None
+        except CableRobotsError:
+            raise
+        except Exception as err:
+            if not _is_fmpy_error(err):
+                raise  # a bug, not a failing FMU: keep its traceback
+            raise _simulation_error(fmu, mode, log, err, instance.time_reached) from None
     return pd.DataFrame({name: np.asarray(result[name], dtype=float) for name in result.dtype.names})
+
+
+def _is_fmpy_error(err: Exception) -> bool:
+    """fmpy reports failing FMI calls as FMICallException and its own checks as plain Exception."""
+    from fmpy.fmi1 import FMICallException
+
+    return type(err) in (Exception, RuntimeError) or isinstance(err, FMICallException)
+
+
+def _simulation_error(fmu: Path, mode: str, log: _LogCollector, err: BaseException, time: float) -> SimulationError:
+    reason = log.messages[-1] if log.messages else (str(err).splitlines() or [type(err).__name__])[0]
+    return SimulationError(f"{fmu.name} ({mode}) failed at t = {time:.6g} s: {reason}")
+

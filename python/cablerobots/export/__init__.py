@@ -141,10 +141,22 @@ def export_fmu_report(
     digest = source_digest(library, model, fmi_type, chosen, modifiers)
     identifier = model_identifier(model, modifiers)
     guid = builtin.guid_for(identifier, digest)
+    before = _file_identity(target)
     with _build_lock(target):  # parallel jobs wanting the same FMU build it once
-        if not force and target.is_file() and (_guid_of(target) or "") == guid:
+        # forced or not, an FMU of these sources that another process finished while this
+        # one waited for the lock is kept
+        fresh = not force or _file_identity(target) != before
+        if fresh and target.is_file() and (_guid_of(target) or "") == guid:
             return ExportReport(target, chosen, False)
         return builtin.export(library, model, target, fmi_type, digest, identifier, modifiers, progress=progress)
+
+
+def _file_identity(path: Path) -> tuple | None:
+    try:
+        stat = path.stat()
+    except OSError:
+        return None
+    return stat.st_ino, stat.st_mtime_ns, stat.st_size
 
 
 @contextmanager
