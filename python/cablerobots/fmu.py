@@ -24,12 +24,12 @@ from __future__ import annotations
 
 import itertools
 import shutil
-from math import isclose
 import threading
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from ctypes import CFUNCTYPE, POINTER, addressof, byref, c_double, c_int, c_uint, c_void_p, cast
 from dataclasses import dataclass
+from math import isclose
 from pathlib import Path
 
 import numpy as np
@@ -129,8 +129,12 @@ def _route_log(environment, instance, status, category, message) -> None:
 
 def _callbacks(key: int):
     from fmpy import calloc, free
-    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
-                           fmi2CallbackLoggerTYPE)
+    from fmpy.fmi2 import (
+        fmi2CallbackAllocateMemoryTYPE,
+        fmi2CallbackFreeMemoryTYPE,
+        fmi2CallbackFunctions,
+        fmi2CallbackLoggerTYPE,
+    )
     from fmpy.logging import addLoggerProxy
 
     global _NATIVE_CALLBACKS
@@ -226,7 +230,7 @@ def _cvode_class():
     """fmpy's CVodeSolver that applies the inputs in the right-hand side, keeps the first
     failure of a callback (a Python exception would otherwise be printed and ignored), may
     take more steps, and may use the FMU's Jacobian."""
-    from fmpy.sundials import CV_ROOT_RETURN, CVode, CVodeGetRootInfo, CVodeSolver, N_Vector, NV_DATA_S
+    from fmpy.sundials import CV_ROOT_RETURN, NV_DATA_S, CVode, CVodeGetRootInfo, CVodeSolver, N_Vector
     from fmpy.sundials.libraries import sundials_cvode, sundials_sunmatrixdense
     from fmpy.sundials.sundials_matrix import SUNMatrix
     from fmpy.sundials.sundials_types import realtype
@@ -340,8 +344,13 @@ def _simulate_me(model, md, signal, start_values: dict, start_time: float, stop_
                  step_finished: Callable | None, jacobian: bool):
     """fmpy's FMI 2.0 Model Exchange loop (``fmpy.simulation.simulateME``, record_events=True)
     with :func:`_cvode_class`'s solver."""
-    from fmpy.simulation import (Input, Recorder, apply_start_values, settable_in_initialization_mode,
-                                 settable_in_instantiated)
+    from fmpy.simulation import (
+        Input,
+        Recorder,
+        apply_start_values,
+        settable_in_initialization_mode,
+        settable_in_instantiated,
+    )
 
     model.setupExperiment(startTime=start_time, stopTime=stop_time)
     inputs = Input(model, md, signal)
