@@ -116,7 +116,7 @@ def test_cli_malformed_trajectory_is_a_one_line_error(tmp_path, capsys):
     bad.write_text("x,y\n0,1\n0,2\n")
     code = main(["cablar", "--trajectory", str(bad), "--out", str(tmp_path / "o"), "--fmus", str(fmu_dir())])
     err = capsys.readouterr().err.strip().splitlines()
-    assert code == 1 and len(err) == 1 and err[0].startswith("error: ") and "bad.csv" in err[0]
+    assert code == 3 and len(err) == 1 and err[0].startswith("error: ") and "bad.csv" in err[0]
     assert not (tmp_path / "o").exists()
 
 
@@ -125,4 +125,4 @@ def test_cli_unreachable_pose_is_a_one_line_error(tmp_path, capsys):
     far.write_text("x,y,z\n0,-2.5,1.36\n0,0,9\n")
     code = main(["cablar", "--trajectory", str(far), "--out", str(tmp_path / "o"), "--fmus", str(fmu_dir())])
     err = capsys.readouterr().err.strip().splitlines()
-    assert code == 1 and len(err) == 1 and "unreachable" in err[0]
+    assert code == 3 and len(err) == 1 and "unreachable" in err[0]

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from bad_input_helpers import export_source
 
 from cablerobots.errors import SimulationError
 
@@ -31,12 +32,7 @@ end Driven;
 
 @pytest.fixture(scope="module")
 def driven_fmu(tmp_path_factory) -> Path:
-    from cablerobots.export import export_fmu
-
-    work = tmp_path_factory.mktemp("driven")
-    (work / "src").mkdir()
-    (work / "src" / "Driven.mo").write_text(DRIVEN)
-    return export_fmu(work / "src" / "Driven.mo", "Driven", work / "out", backend="builtin")
+    return export_source(tmp_path_factory.mktemp("driven"), "Driven", DRIVEN)
 
 
 def run_job(fmu: str, mode: str, job: int) -> np.ndarray:

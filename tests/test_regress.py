@@ -53,7 +53,7 @@ def test_a_malformed_reference_is_a_one_line_error(tmp_path, capsys):
     code = main(["regress", "--model", FAST[0], "--references", str(references), "--out", str(tmp_path / "o"),
                  "--fmus", str(fmu_dir())])
     err = capsys.readouterr().err.strip().splitlines()
-    assert code == 1
+    assert code == 3  # bad input (README "Exit codes")
     assert err[-1].startswith("error: reference") and "non-numeric" in err[-1]
 
 

@@ -1,13 +1,32 @@
 """Command line interface: ``cablerobots <command>``. The only place that maps errors to
-exit codes: 0 success, 1 a failed check or an error with a one-line message, 2 bad usage."""
+exit codes (``EXIT_CODES``, the README's table): every error is one line on stderr naming
+the cause and what to do; ``--debug`` adds the traceback."""
 
 from __future__ import annotations
 
 import argparse
+import errno
+import os
 import sys
+import traceback
 from pathlib import Path
 
-from .errors import CableRobotsError
+from .errors import CableRobotsError, ExportError, InputError, SimulationError, ToolUnavailableError
+
+EXIT_CODES = {
+    0: "success",
+    1: "a check failed (sag validation, regression); its results are written",
+    2: "bad command line (unknown option, a value of the wrong type)",
+    3: "bad input: a file, trajectory, parameter or name that cannot be used",
+    4: "the Modelica model could not be exported (parse error, unsupported construct, gcc error)",
+    5: "a tool the command needs is not installed (omc, gcc)",
+    6: "the simulation failed (the message names the time reached and the FMU's reason)",
+    7: "an output or input file could not be written or read (permissions, full disk)",
+    70: "internal error: a bug; run again with --debug and report the traceback",
+    130: "interrupted (Ctrl-C); nothing partial is left behind",
+}
+_BY_ERROR = ((InputError, 3), (ToolUnavailableError, 5), (ExportError, 4),
+             (SimulationError, 6), (CableRobotsError, 3), (OSError, 7))
 
 
 def _say(message: str) -> None:
@@ -30,9 +49,11 @@ def cmd_fmus(args: argparse.Namespace) -> int:
     from .library import default_library, example_models
 
     library = Path(args.library) if args.library else default_library()
+    if not library.is_dir():
+        raise InputError(f"library {library} is not a folder (give the package folder with package.mo)")
     models = args.model or example_models(library)
     if not models:
-        raise CableRobotsError(f"no example models found in {library}")
+        raise InputError(f"no example models found in {library} (it needs an Examples package)")
     for i, model in enumerate(models, 1):
         _say(f"[{i}/{len(models)}] {model}")
         build = export_fmu if args.force else ensure_fmu
@@ -41,7 +62,11 @@ def cmd_fmus(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="cablerobots", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="cablerobots", description=__doc__.splitlines()[0],
+        epilog="exit codes: " + "; ".join(f"{code} {text}" for code, text in EXIT_CODES.items()))
+    parser.add_argument("--debug", action="store_true",
+                        help="show the traceback of an error (also after the command, or CABLEROBOTS_DEBUG=1)")
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("export", help="export one Modelica model to an FMU")
@@ -67,17 +92,50 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    try:
-        return int(args.func(args) or 0)
-    except CableRobotsError as err:
-        _say(f"error: {err}")
-        return 1
-    except KeyboardInterrupt:
-        _say("interrupted")
+def exit_code(err: BaseException) -> int:
+    """The documented exit code of an error (``EXIT_CODES``)."""
+    if isinstance(err, KeyboardInterrupt):
         return 130
+    return next((code for kind, code in _BY_ERROR if isinstance(err, kind)), 70)
+
+
+def error_message(err: BaseException) -> str:
+    """One line: the cause and what to do."""
+    if isinstance(err, CableRobotsError):
+        text = str(err)
+    elif isinstance(err, OSError):
+        where = f" {err.filename}" if err.filename else ""
+        if err.errno == errno.ENOSPC:
+            text = f"no space left on the device writing{where}: free some space and run again"
+        else:
+            reason = err.strerror or str(err) or type(err).__name__
+            text = (f"cannot use{where}: {reason} (check that the path exists, is writable, "
+                    "and the disk is not full)")
+    else:
+        text = (f"internal error {type(err).__name__}: {err} "
+                "(a bug: run again with --debug and report the traceback)")
+    return " ".join(text.split()) or type(err).__name__
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in argv or os.environ.get("CABLEROBOTS_DEBUG", "") not in ("", "0")
+    argv = [a for a in argv if a != "--debug"]  # accepted anywhere on the line
+    try:
+        args = build_parser().parse_args(argv)
+        return int(args.func(args) or 0)
+    except SystemExit as done:  # argparse: usage errors exit 2, --help exits 0
+        return int(done.code or 0) if isinstance(done.code, int) else 2
+    except KeyboardInterrupt:
+        if debug:
+            traceback.print_exc()
+        _say("interrupted: stopped before finishing; nothing partial was written (run the command again)")
+        return 130
+    except Exception as err:
+        if debug:
+            traceback.print_exc()
+        _say(f"error: {error_message(err)}")
+        return exit_code(err)
 
 
 if __name__ == "__main__":

@@ -1,5 +1,5 @@
-"""Exceptions of the project. Each carries a one-line message naming the cause;
-``cli.py`` is the only place that turns them into exit codes."""
+"""Exceptions of the project. Each carries a one-line message naming the cause and what to
+do; ``cli.py`` is the only place that turns them into exit codes (``cli.EXIT_CODES``)."""
 
 
 class CableRobotsError(Exception):
@@ -18,9 +18,14 @@ class UnsupportedConstructError(ExportError):
     """The model uses a Modelica construct the builtin backend does not support."""
 
 
-class BackendUnavailableError(ExportError):
+class ToolUnavailableError(ExportError):
+    """A program the export needs is not installed here (``omc``, the C compiler)."""
+
+
+class BackendUnavailableError(ToolUnavailableError):
     """The requested export backend is not installed here (e.g. no ``omc`` on PATH)."""
 
 
 class SimulationError(CableRobotsError):
     """An FMU failed to initialise or to integrate."""
+

@@ -9,12 +9,12 @@ changes nothing of fmpy. The fixes to fmpy 0.3.32 it needs live in subclasses of
 classes that are handed to fmpy explicitly:
 
 - ME: fmpy's CVode right-hand side never applies the inputs (CVode would integrate with the
-  input of the last output point); :class:`_CVode` applies the continuous inputs at every
-  evaluation. Model Exchange runs through :func:`_simulate_me`, fmpy's FMI 2.0 event loop
-  (state, time, step and input events) with that solver, which also takes more internal
-  steps per output interval than fmpy's 500 and the FMU's exact Jacobian (directional
-  derivatives) instead of finite differences: stiff cables released from an unstretched
-  start made fmpy's settings fail ("mxstep steps taken before reaching tout").
+  input of the last output point); the solver of :func:`_cvode_class` applies the continuous
+  inputs at every evaluation. Model Exchange runs through :func:`_simulate_me`, fmpy's FMI 2.0
+  event loop (state, time, step and input events) with that solver, which also takes up to
+  MAX_SOLVER_STEPS internal steps per output interval instead of fmpy's 500 (stiff cables
+  released from an unstretched start made fmpy fail: "mxstep steps taken before reaching
+  tout") and, on request, the FMU's exact Jacobian (directional derivatives).
 - CS: fmpy sizes its input-derivative buffer for 9 inputs whatever their number, and takes
   the slope behind the communication point; ``FMU2SlaveRun`` sets the slope of the input
   segment ahead of each step itself.
@@ -22,6 +22,7 @@ classes that are handed to fmpy explicitly:
 
 from __future__ import annotations
 
+import functools
 import itertools
 import shutil
 import threading
@@ -63,7 +64,7 @@ def read_description(fmu: str | Path):
     try:
         return read_model_description(str(fmu))
     except Exception as err:  # zipfile.BadZipFile, KeyError (no modelDescription.xml), XML errors
-        reason = (str(err).splitlines() or [type(err).__name__])[0]
+        reason = _first_line(err)
         raise InputError(f"{fmu} is not a readable FMU ({reason}); rebuild it") from None
 
 
@@ -127,28 +128,28 @@ def _route_log(environment, instance, status, category, message) -> None:
         printLogMessage(environment, instance, status, category, message)
 
 
-def _callbacks(key: int):
+@functools.cache
+def _native_callbacks() -> tuple:
+    """The logger, allocateMemory and freeMemory callbacks, made once for the process."""
     from fmpy import calloc, free
-    from fmpy.fmi2 import (
-        fmi2CallbackAllocateMemoryTYPE,
-        fmi2CallbackFreeMemoryTYPE,
-        fmi2CallbackFunctions,
-        fmi2CallbackLoggerTYPE,
-    )
+    from fmpy.fmi2 import fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackLoggerTYPE
+
+    return (fmi2CallbackLoggerTYPE(_route_log), fmi2CallbackAllocateMemoryTYPE(calloc),
+            fmi2CallbackFreeMemoryTYPE(free))
+
+
+def _callbacks(key: int):
+    """The callbacks of one instance: the shared functions, the instance's own environment."""
+    from fmpy.fmi2 import fmi2CallbackFunctions
     from fmpy.logging import addLoggerProxy
 
-    global _NATIVE_CALLBACKS
-    if _NATIVE_CALLBACKS is None:  # made once, kept for the life of the process
-        _NATIVE_CALLBACKS = (fmi2CallbackLoggerTYPE(_route_log), fmi2CallbackAllocateMemoryTYPE(calloc),
-                             fmi2CallbackFreeMemoryTYPE(free))
+    with _COLLECTORS_LOCK:  # one set of native callbacks, however many threads start at once
+        functions = _native_callbacks()
     callbacks = fmi2CallbackFunctions()
-    callbacks.logger, callbacks.allocateMemory, callbacks.freeMemory = _NATIVE_CALLBACKS
+    callbacks.logger, callbacks.allocateMemory, callbacks.freeMemory = functions
     callbacks.componentEnvironment = key
     addLoggerProxy(byref(callbacks))
     return callbacks
-
-
-_NATIVE_CALLBACKS = None
 
 
 # --- fmpy classes with the input fixes ---------------------------------------------------
@@ -161,6 +162,7 @@ def _slope_ahead(time: float, t: np.ndarray, table: np.ndarray) -> np.ndarray:
     return np.zeros(table.shape[0])
 
 
+@functools.cache
 def _fmpy_classes():
     """``(FMU2ModelRun, FMU2SlaveRun)``: fmpy's FMU2Model and FMU2Slave with what a run here needs."""
     from fmpy.fmi2 import FMU2Model, FMU2Slave
@@ -206,11 +208,18 @@ def _instance(fmu: Path, md, mode: str, log: _LogCollector) -> Iterator:
     instance = None
     try:
         model_class, slave_class = _fmpy_classes()
-        with _LOAD_LOCK:
-            instance = (model_class if mode == "me" else slave_class)(
-                guid=md.guid, unzipDirectory=unzipped, modelIdentifier=interface.modelIdentifier,
-                instanceName=f"{interface.modelIdentifier}-{key}")
-        instance.instantiate(callbacks=_callbacks(key))
+        try:
+            with _LOAD_LOCK:
+                instance = (model_class if mode == "me" else slave_class)(
+                    guid=md.guid, unzipDirectory=unzipped, modelIdentifier=interface.modelIdentifier,
+                    instanceName=f"{interface.modelIdentifier}-{key}")
+        except Exception as err:  # no binary for this platform, or one that does not load
+            raise InputError(f"{fmu.name} cannot be loaded here ({_first_line(err)}); rebuild it") from None
+        try:
+            instance.instantiate(callbacks=_callbacks(key))
+        except Exception as err:
+            reason = log.messages[-1] if log.messages else _first_line(err)
+            raise SimulationError(f"{fmu.name} ({mode}) cannot be instantiated: {reason}") from None
         yield instance
     finally:
         if instance is not None:
@@ -226,6 +235,7 @@ def _instance(fmu: Path, md, mode: str, log: _LogCollector) -> Iterator:
         shutil.rmtree(unzipped, ignore_errors=True)
 
 
+@functools.cache
 def _cvode_class():
     """fmpy's CVodeSolver that applies the inputs in the right-hand side, keeps the first
     failure of a callback (a Python exception would otherwise be printed and ignored), may
@@ -457,6 +467,35 @@ def _check_start_values(fmu: Path, md, start_values: Mapping[str, float]) -> Non
             raise InputError(f"start value of {name} is not finite: {value}")
 
 
+def _check_outputs(fmu: Path, md, outputs: Sequence[str] | None) -> None:
+    """fmpy records only the names it finds; refuse the others."""
+    if outputs is None:
+        return
+    names = {v.name for v in md.modelVariables}
+    for name in outputs:
+        if name not in names:
+            raise InputError(f"{fmu.name} has no variable {name!r} to record")
+
+
+def _check_signal(fmu: Path, md, signal: np.ndarray | None) -> None:
+    """fmpy ignores signal columns that are not inputs and integrates NaN; refuse both."""
+    if signal is None:
+        return
+    names = getattr(signal.dtype, "names", None)
+    if not names or len(names) < 2:
+        raise InputError("the input signal must be a structured array with a time column and input columns "
+                         "(make it with cablerobots.fmu.input_signal)")
+    time = np.asarray(signal[names[0]], dtype=float)
+    if time.size == 0 or not np.all(np.isfinite(time)) or np.any(np.diff(time) < 0):
+        raise InputError("input signal times must be finite and non-decreasing")
+    settable = {v.name for v in md.modelVariables if v.causality == "input" or v.variability == "tunable"}
+    for name in names[1:]:
+        if name not in settable:
+            raise InputError(f"input signal column {name!r} is not an input of {fmu.name}")
+        if not np.all(np.isfinite(np.asarray(signal[name], dtype=float))):
+            raise InputError(f"input signal {name} has values that are not finite")
+
+
 def _can_interpolate_inputs(md) -> bool:
     return bool(md.coSimulation and md.coSimulation.canInterpolateInputs)
 
@@ -484,14 +523,15 @@ def simulate(
     output_interval: float | None = None,
     relative_tolerance: float | None = None,
     progress: Callable[[float], None] | None = None,
-    jacobian: bool = True,
+    jacobian: bool = False,
 ) -> pd.DataFrame:
     """Simulate ``fmu`` in ``mode`` 'me' or 'cs'; returns the recorded variables.
 
     ``outputs`` defaults to the FMU's outputs; ``inputs`` is a structured array as made by
     :func:`input_signal`; ``progress`` is called with the simulation time at every output.
     ME integrates with CVode (BDF) at ``relative_tolerance`` (default 1e-5, or the FMU's
-    default experiment), with the FMU's Jacobian unless ``jacobian`` is False. A failure
+    default experiment), with CVode's finite-difference Jacobian, or the FMU's exact one
+    (directional derivatives, one call per state) when ``jacobian`` is True. A failure
     raises :class:`SimulationError` naming the FMU's message and the time reached.
     Safe to call from several threads at once.
     """
@@ -501,6 +541,8 @@ def simulate(
     md = read_description(fmu)  # once: large models have thousands of variables
     start_values = dict(start_values or {})
     _check_start_values(fmu, md, start_values)
+    _check_outputs(fmu, md, outputs)
+    _check_signal(fmu, md, inputs)
     experiment = md.defaultExperiment
     start_time = float(experiment.startTime) if experiment and experiment.startTime is not None else 0.0
     if stop_time is None:
@@ -544,7 +586,11 @@ def _is_fmpy_error(err: Exception) -> bool:
     return type(err) in (Exception, RuntimeError) or isinstance(err, FMICallException)
 
 
+def _first_line(err: BaseException) -> str:
+    return (str(err).splitlines() or [type(err).__name__])[0]
+
+
 def _simulation_error(fmu: Path, mode: str, log: _LogCollector, err: BaseException, time: float) -> SimulationError:
-    reason = log.messages[-1] if log.messages else (str(err).splitlines() or [type(err).__name__])[0]
+    reason = log.messages[-1] if log.messages else _first_line(err)
     return SimulationError(f"{fmu.name} ({mode}) failed at t = {time:.6g} s: {reason}")
 

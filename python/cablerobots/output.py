@@ -14,6 +14,24 @@ from typing import Any
 
 import pandas as pd
 
+from .errors import InputError
+
+
+def prepare_output_dir(path: Path | str) -> Path:
+    """Create the output folder and check that a file can be written in it, before any long
+    work: a folder that cannot be created or written is an :class:`InputError` at once."""
+    path = Path(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=".write-check-", dir=path)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as err:
+        reason = err.strerror or type(err).__name__
+        raise InputError(f"output folder {path} cannot be created or written ({reason}): "
+                         "choose another --out") from None
+    return path
+
 
 @contextmanager
 def atomic_path(path: Path) -> Iterator[Path]:
@@ -63,7 +81,9 @@ def save_figure(figure, path: Path, dpi: int = 120) -> Path:
     """Save a matplotlib figure as PNG and close it."""
     import matplotlib.pyplot as plt
 
-    with atomic_path(path) as tmp:
-        figure.savefig(tmp, dpi=dpi, bbox_inches="tight", format="png")
-    plt.close(figure)
+    try:
+        with atomic_path(path) as tmp:
+            figure.savefig(tmp, dpi=dpi, bbox_inches="tight", format="png")
+    finally:
+        plt.close(figure)
     return Path(path)

@@ -9,7 +9,8 @@ import subprocess
 import zipfile
 from pathlib import Path
 
-from ..errors import ExportError
+from ..errors import ExportError, ToolUnavailableError
+from ..output import atomic_path
 from .codegen import GeneratedSources
 
 WRAPPER_DIR = Path(__file__).parent / "c"
@@ -40,7 +41,7 @@ def compile_shared_library(sources: GeneratedSources, optimisation: str = "-O2")
     """gcc: wrapper + integrator + CasADi functions -> <identifier>.so."""
     cc = os.environ.get("CC", "gcc")
     if shutil.which(cc) is None:
-        raise ExportError(f"C compiler {cc!r} not found on PATH (install gcc)")
+        raise ToolUnavailableError(f"C compiler {cc!r} not found on PATH (install gcc, or set CC)")
     out = sources.directory / f"{sources.model_identifier}.so"
     command = [
         cc, "-shared", "-fPIC", optimisation, "-std=gnu99", "-fvisibility=hidden",
@@ -57,11 +58,9 @@ def compile_shared_library(sources: GeneratedSources, optimisation: str = "-O2")
 
 
 def pack_fmu(sources: GeneratedSources, library: Path, fmu_path: Path) -> Path:
-    """Zip modelDescription.xml and the binary; written to a temporary name, then renamed."""
-    fmu_path.parent.mkdir(parents=True, exist_ok=True)
-    partial = fmu_path.with_name(fmu_path.name + ".part")
-    with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as archive:
+    """Zip modelDescription.xml and the binary; written to a temporary name, then renamed
+    (removed if packing fails or is interrupted)."""
+    with atomic_path(fmu_path) as partial, zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as archive:
         archive.write(sources.model_description, "modelDescription.xml")
         archive.write(library, f"binaries/{platform_folder()}/{sources.model_identifier}.so")
-    os.replace(partial, fmu_path)
     return fmu_path

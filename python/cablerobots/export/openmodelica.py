@@ -9,6 +9,7 @@ import tempfile
 from pathlib import Path
 
 from ..errors import BackendUnavailableError, ExportError
+from ..output import atomic_path
 from .frontend import wrapper_source
 
 OMC_TIMEOUT_S = 1800
@@ -64,8 +65,6 @@ def export(library: Path, model: str, target: Path, fmi_type: str, modifiers: di
             lines = [ln.strip() for ln in (result.stdout + result.stderr).splitlines()
                      if "Error" in ln or "error" in ln]
             raise ExportError(f"omc failed for {model}: {lines[0] if lines else 'no FMU was produced'}")
-        target.parent.mkdir(parents=True, exist_ok=True)
-        partial = target.with_name(target.name + ".part")
-        shutil.copy2(built, partial)
-        os.replace(partial, target)
+        with atomic_path(target) as partial:
+            shutil.copyfile(built, partial)
     return target

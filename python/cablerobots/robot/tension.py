@@ -153,6 +153,19 @@ def _solve_qp(
     return np.clip(solution, t_min, t_max)
 
 
+def _limiting_cable(
+    a: np.ndarray, wrench: np.ndarray, t_min: float, t_max: float, reference: np.ndarray
+) -> str:
+    """Which cable makes a pose infeasible: the one furthest outside the bounds in the
+    tensions closest to the reference that balance the wrench (bounds dropped)."""
+    tensions = reference + np.linalg.pinv(a) @ (wrench - a @ reference)
+    below, above = t_min - tensions, tensions - t_max
+    cable = int(np.argmax(np.maximum(below, above)))
+    if below[cable] >= above[cable]:
+        return f"cable {cable + 1} would go slack (it would need {tensions[cable]:.3g} N)"
+    return f"cable {cable + 1} would need {tensions[cable]:.3g} N, above the {t_max:g} N limit"
+
+
 def _residual(a: np.ndarray, tensions: np.ndarray, wrench: np.ndarray) -> float:
     return float(np.max(np.abs(a @ tensions - wrench)))
 
@@ -273,8 +286,9 @@ def solve_tensions(
         tensions = _solve_qp(a, wrench, t_min_n, t_max_n, reference)
     except _Infeasible:
         raise InputError(
-            f"{pose} is unreachable: no tensions in [{t_min_n:g}, {t_max_n:g}] N "
-            "balance the platform"
+            f"{pose} is unreachable (outside the wrench-feasible workspace): no tensions in "
+            f"[{t_min_n:g}, {t_max_n:g}] N balance the platform; "
+            f"{_limiting_cable(a, wrench, t_min_n, t_max_n, reference)}"
         ) from None
     residual = _residual(a, tensions, wrench)
     if residual > _RESIDUAL_RTOL * (1.0 + np.max(np.abs(wrench))):

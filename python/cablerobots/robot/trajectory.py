@@ -214,6 +214,9 @@ class Trajectory:
         for index, (position, angles) in enumerate(zip(positions, angles_deg), start=1):
             if not (np.all(np.isfinite(position)) and np.all(np.isfinite(angles))):
                 raise InputError(f"waypoint {index}: position and rpy must be finite")
+            problem = angle_problem(angles)
+            if problem:
+                raise InputError(f"waypoint {index}: {problem}")
         if waypoints[0].duration_s is not None:
             raise InputError(
                 "waypoint 1: no move reaches the first waypoint, so it takes no duration"
@@ -388,6 +391,18 @@ class Trajectory:
         return cls(shifted, **timing)
 
 
+def angle_problem(rpy_deg: Sequence[float]) -> str | None:
+    """Why roll, pitch, yaw (deg) are out of range, or None: roll and yaw within +-180 deg,
+    pitch strictly within +-90 deg (at +-90 roll and yaw are not defined)."""
+    roll, pitch, yaw = (float(a) for a in rpy_deg)
+    for name, value in (("roll", roll), ("yaw", yaw)):
+        if abs(value) > 180.0:
+            return f"{name} {value:g} deg is out of range (-180 .. 180 deg)"
+    if abs(pitch) >= 90.0:
+        return f"pitch {pitch:g} deg is out of range (strictly between -90 and 90 deg)"
+    return None
+
+
 def _parse_number(text: str, where: str, column: str) -> float:
     try:
         value = float(text)
@@ -438,6 +453,9 @@ def read_waypoints_csv(path: str | Path) -> list[Waypoint]:
         angles = tuple(
             _parse_number(cells[c], where, c) if c in cells else 0.0 for c in _ANGLE_COLUMNS
         )
+        problem = angle_problem(angles)
+        if problem:
+            raise InputError(f"{where}: {problem}")
         duration_text = cells.get(_DURATION_COLUMN, "")
         duration = None
         if duration_text:

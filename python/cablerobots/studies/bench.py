@@ -84,9 +84,12 @@ def _in_subprocess(name: str, fmu_dir: Path, work: Path) -> dict:
 
 def run(out: Path | str = "results/bench", fmu_dir: Path | str = "fmus", repeat: int = 3,
         cases: list[str] | None = None) -> pd.DataFrame:
-    from ..output import save_figure, write_csv, write_json
+    from ..errors import InputError
+    from ..output import prepare_output_dir, save_figure, write_csv, write_json
 
-    out, fmu_dir = Path(out), Path(fmu_dir)
+    if repeat < 1:
+        raise InputError(f"--repeat must be at least 1, got {repeat}")
+    out, fmu_dir = prepare_output_dir(out), Path(fmu_dir)
     work = out / "work"
     rows = []
     for name in cases or list(CASES):

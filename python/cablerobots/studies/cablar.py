@@ -29,6 +29,7 @@ import pandas as pd
 from ..errors import InputError, SimulationError
 from ..robot.geometry import NOMINAL_PLANE_X_M, CablarGeometry
 from ..robot.trajectory import Trajectory
+from .parameters import element_count
 
 CABLAR_MODEL = "CableRobots.Robots.CABLAR"
 N_CABLES = 8
@@ -57,11 +58,10 @@ def cablar_fmu(nelm: int = 5, rule: str = "paper", fmu_dir: Path | str = "fmus",
 
     if rule not in RULES:
         raise InputError(f"unknown stiffness rule {rule!r} (choose paper or series)")
-    if not isinstance(nelm, (int, np.integer)) or nelm < 1:
-        raise InputError(f"nElm must be an integer of at least 1, got {nelm}")
+    nelm = element_count(nelm)
     modifiers = {}
     if nelm != 5:
-        modifiers["nElm"] = int(nelm)
+        modifiers["nElm"] = nelm
     if rule != "paper":
         modifiers["stiffnessRule"] = RULES[rule]
     return ensure_fmu(library or default_library(), CABLAR_MODEL, fmu_dir, backend=backend,
@@ -326,12 +326,15 @@ def run(trajectory_file: Path | str | None = None, rule: str = "paper", nelm: in
         out: Path | str = "results/cablar", fmu_dir: Path | str = "fmus", backend: str = "auto",
         progress: bool = True) -> CablarRun:
     """The whole study; writes results.csv, fig7/8/9 PNGs and summary.json into ``out``."""
-    from ..output import write_csv, write_json
+    from ..output import prepare_output_dir, write_csv, write_json
 
     if mode not in MODES:
         raise InputError(f"unknown mode {mode!r} (choose {', '.join(MODES)})")
-    out = Path(out)
+    if rule not in RULES:
+        raise InputError(f"unknown stiffness rule {rule!r} (choose paper or series)")
+    nelm = element_count(nelm)
     trajectory = load_trajectory(trajectory_file)
+    out = prepare_output_dir(out)
     fmu = cablar_fmu(nelm, rule, fmu_dir, backend,
                      progress=(lambda s: print(s, file=sys.stderr, flush=True)) if progress else None)
     sample_t = np.linspace(0.0, trajectory.total_duration_s,

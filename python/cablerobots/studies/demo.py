@@ -17,9 +17,11 @@ def run(out: Path, fmu_dir: Path, backend: str = "auto", rules: tuple[str, ...] 
     """Returns 0 when every check passed, 1 otherwise (the report is written either way)."""
     from ..export import ensure_fmu
     from ..library import default_library, example_models
+    from ..output import prepare_output_dir
     from . import cablar, sag
     from .report import write_report
 
+    prepare_output_dir(out)
     library = default_library()
     models = example_models(library)
     fmus = []

@@ -21,6 +21,7 @@ import pandas as pd
 
 from ..errors import InputError, SimulationError
 from ..tables import sag_table
+from .parameters import element_count
 
 SAG_MODEL = "CableRobots.Examples.SagTest"
 DEFAULT_NELM = 5
@@ -50,9 +51,8 @@ def sag_fmu(nelm: int = DEFAULT_NELM, fmu_dir: Path | str = "fmus", backend: str
     from ..export import ensure_fmu
     from ..library import default_library
 
-    if not isinstance(nelm, (int, np.integer)) or nelm < 1:
-        raise InputError(f"nElm must be an integer of at least 1, got {nelm}")
-    modifiers = {} if nelm == DEFAULT_NELM else {"nElm": int(nelm)}
+    nelm = element_count(nelm)
+    modifiers = {} if nelm == DEFAULT_NELM else {"nElm": nelm}
     return ensure_fmu(library or default_library(), SAG_MODEL, fmu_dir, backend=backend, modifiers=modifiers)
 
 
@@ -202,9 +202,12 @@ class SagReport:
 def run(nelm: int = DEFAULT_NELM, out: Path | str = "results/sag", fit: bool = False, mode: str = "cs",
         fmu_dir: Path | str = "fmus", backend: str = "auto", progress: bool = True) -> SagReport:
     """The whole study: (fit,) simulate the nine lengths, write sag.csv, sag.png, summary.json."""
-    from ..output import write_csv, write_json
+    from ..output import prepare_output_dir, write_csv, write_json
 
-    out = Path(out)
+    if mode not in ("me", "cs"):
+        raise InputError(f"unknown mode {mode!r} (choose me or cs)")
+    nelm = element_count(nelm)
+    out = prepare_output_dir(out)
     started = time.perf_counter()
     fmu = sag_fmu(nelm, fmu_dir, backend)
     parameters = default_parameters(fmu)
