@@ -125,7 +125,7 @@ def test_installed_library_command_prints_the_packaged_library(installed):
     assert Path(done.stdout.strip()) == LIBRARY and f"FMUs: {installed['cwd']}" in done.stderr
     done = _run([installed["bin"] / "cablerobots", "library", "--library", str(installed["cwd"])],
                 installed["cwd"], installed["env"], check=False)
-    assert done.returncode == 1 and done.stderr.strip().startswith("error: Modelica library not found")
+    assert done.returncode == 3 and done.stderr.strip().startswith("error: Modelica library not found")
 
 
 def test_installed_wheel_exports_and_runs_the_studies_from_any_folder(installed, tmp_path):

@@ -12,7 +12,8 @@ import zipfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from ..errors import ExportError
+from ..errors import ExportError, ToolUnavailableError
+from ..output import atomic_path
 from .codegen import GENERATED_HEADERS, SOURCE_FILES, WRAPPER_HEADERS, WRAPPER_SOURCES, GeneratedSources
 
 WRAPPER_DIR = Path(__file__).parent / "c"
@@ -108,7 +109,7 @@ def compile_shared_library(sources: GeneratedSources, optimisation: str = "-O2")
     from the object cache (:func:`object_cache_dir`) when their text was compiled before."""
     cc = os.environ.get("CC", "gcc")
     if shutil.which(cc) is None:
-        raise ExportError(f"C compiler {cc!r} not found on PATH (install gcc)")
+        raise ToolUnavailableError(f"C compiler {cc!r} not found on PATH (install gcc, or set CC)")
     out = sources.directory / f"{sources.model_identifier}.so"
     include_dirs = [fmi_headers(), sources.directory, WRAPPER_DIR]
     common = ["-fPIC", "-std=gnu99", "-fvisibility=hidden", "-DCASADI_SYMBOL_EXPORT="]
@@ -143,13 +144,10 @@ def source_files(sources: GeneratedSources) -> dict[str, Path]:
 
 def pack_fmu(sources: GeneratedSources, library: Path, fmu_path: Path) -> Path:
     """Zip modelDescription.xml, the binary and its C sources; written to a temporary name,
-    then renamed."""
-    fmu_path.parent.mkdir(parents=True, exist_ok=True)
-    partial = fmu_path.with_name(fmu_path.name + ".part")
-    with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as archive:
+    then renamed (removed if packing fails or is interrupted)."""
+    with atomic_path(fmu_path) as partial, zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as archive:
         archive.write(sources.model_description, "modelDescription.xml")
         archive.write(library, f"binaries/{platform_folder()}/{sources.model_identifier}.so")
         for name, path in source_files(sources).items():
             archive.write(path, f"sources/{name}")
-    os.replace(partial, fmu_path)
     return fmu_path

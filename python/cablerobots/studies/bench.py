@@ -258,9 +258,12 @@ def _int_or_none(value) -> int | None:
 
 def run(out: Path | str = "results/bench", fmu_dir: Path | str | None = None, repeat: int = 3,
         cases: list[str] | None = None, quick: bool = False) -> tuple[pd.DataFrame, dict]:
-    from ..output import save_figure, write_csv, write_json
+    from ..errors import InputError
+    from ..output import prepare_output_dir, save_figure, write_csv, write_json
 
-    out, fmu_dir = Path(out), resolve_fmu_dir(fmu_dir)
+    if repeat < 1:
+        raise InputError(f"--repeat must be at least 1, got {repeat}")
+    out, fmu_dir = prepare_output_dir(out), resolve_fmu_dir(fmu_dir)
     work = out / "work"
     options = SETTINGS["quick" if quick else "full"]
     if cases is None:

@@ -19,9 +19,11 @@ def run(out: Path, fmu_dir: Path | None = None, backend: str = "auto", rules: tu
     """Returns 0 when every check passed, 1 otherwise (the report is written either way)."""
     from ..export import ensure_fmus
     from ..library import default_library, example_models, resolve_fmu_dir
+    from ..output import prepare_output_dir
     from . import cablar, sag
     from .report import write_report
 
+    prepare_output_dir(out)
     library = default_library()
     fmu_dir = resolve_fmu_dir(fmu_dir)
     models = example_models(library)
