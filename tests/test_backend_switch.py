@@ -35,7 +35,7 @@ def test_make_exports_the_switch():
 @pytest.mark.skipif(openmodelica.available(), reason="omc is installed here")
 def test_switch_to_openmodelica_without_omc_is_a_one_line_error(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("CABLEROBOTS_BACKEND", "openmodelica")
-    assert main(["fmus", "--model", "CableRobots.Examples.SagTest", "--out", str(tmp_path / "fmus")]) == 1
+    assert main(["fmus", "--model", "CableRobots.Examples.SagTest", "--out", str(tmp_path / "fmus")]) == 5  # no omc
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1].startswith("error: backend openmodelica needs omc")
     assert not (tmp_path / "fmus" / "CableRobots_Examples_SagTest.fmu").exists()
@@ -52,5 +52,5 @@ def test_library_fmu_tests_skip_with_the_reason_when_omc_is_missing(monkeypatch)
 
 def test_an_unknown_backend_in_the_switch_is_a_one_line_error(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("CABLEROBOTS_BACKEND", "dymola")
-    assert main(["fmus", "--model", "CableRobots.Examples.SagTest", "--out", str(tmp_path)]) == 1
+    assert main(["fmus", "--model", "CableRobots.Examples.SagTest", "--out", str(tmp_path)]) == 3  # bad input
     assert "unknown backend 'dymola'" in capsys.readouterr().err

@@ -64,9 +64,9 @@ def test_cli_writes_png_and_svg(tmp_path, capsys):
 
 
 def test_cli_bad_class_or_suffix_is_a_one_line_error(tmp_path, capsys):
-    assert main(["diagram", "NoSuchClass", "--out", str(tmp_path / "x.svg")]) == 1
+    assert main(["diagram", "NoSuchClass", "--out", str(tmp_path / "x.svg")]) == 3  # bad input
     assert "no class NoSuchClass" in capsys.readouterr().err
-    assert main(["diagram", "Robots.CABLAR", "--out", str(tmp_path / "x.pdf")]) == 1
+    assert main(["diagram", "Robots.CABLAR", "--out", str(tmp_path / "x.pdf")]) == 3
     assert ".svg or .png" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
 

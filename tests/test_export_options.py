@@ -86,7 +86,7 @@ def test_errors_in_a_package_name_the_right_file_and_line(tmp_path):
         "within Pkg;\nmodel Good\n  Real x(start = 1, fixed = true);\nequation\n  der(x) = -x;\nend Good;\n")
     (package / "Bad.mo").write_text(
         "within Pkg;\nmodel Bad\n  Good g;\n  Real y;\n  Real z;\nequation\n  y = sin(time);\n"
-        "  z = der(y);\nend Bad;\n")
+        "  z = delay(y, 0.1);\nend Bad;\n")
     with pytest.raises(UnsupportedConstructError, match=r"Bad\.mo:\d+"):
         export_fmu(package, "Pkg.Bad", tmp_path / "out", backend="builtin")
     good = export_fmu(package, "Pkg.Good", tmp_path / "out", backend="builtin")

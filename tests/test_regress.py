@@ -173,8 +173,8 @@ def test_a_missing_reference_says_how_to_make_one(tmp_path):
 
 
 def test_an_unknown_case_is_named(capsys):
-    assert main(["regress", "--case", "Examples.Nothing"]) == 1
-    assert "no regression case 'Examples.Nothing'" in capsys.readouterr().err
+    assert main(["regress", "--case", "Examples.Nothing"]) == 3  # bad input
+    assert "regression case 'Examples.Nothing' not found" in capsys.readouterr().err
 
 
 @pytest.mark.skipif(not openmodelica.available(), reason="omc is not on PATH: OpenModelica is not installed here")

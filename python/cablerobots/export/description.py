@@ -82,14 +82,18 @@ def dependencies(model: OdeModel, position: dict[int, int]) -> dict[tuple[str, i
     # Initialisation: x0 = init(t, u, p, cp(p), xs) with xs the exact starts or start(p, cp).
     nx = model.x.shape[0]
     exact = [v for v in states if v.exact_start]
-    cp = model.calc if model.cp.shape[0] else ca.SX(0, 1)
-    xs_default = ca.substitute(model.start, model.cp, cp) if nx else ca.SX(0, 1)
+    # With events, model.cp goes on past the calculated parameters (constants, discrete
+    # variables, held conditions: see OdeModel.events); only its first entries are model.calc.
+    n_calc = model.calc.shape[0]
+    cp_symbols = model.cp[:n_calc] if n_calc else ca.SX(0, 1)
+    cp = model.calc if n_calc else ca.SX(0, 1)
+    xs_default = ca.substitute(model.start, cp_symbols, cp) if nx else ca.SX(0, 1)
     xs = ca.vertcat(*[model.x[v.index] if v.exact_start else xs_default[v.index] for v in states]) if nx \
         else ca.SX(0, 1)
-    x0 = ca.substitute(model.init, ca.vertcat(model.cp, model.xs), ca.vertcat(cp, xs)) if nx else ca.SX(0, 1)
+    x0 = ca.substitute(model.init, ca.vertcat(cp_symbols, model.xs), ca.vertcat(cp, xs)) if nx else ca.SX(0, 1)
 
     def at_start(expression: ca.SX) -> ca.SX:
-        return ca.substitute(expression, ca.vertcat(model.x, model.cp), ca.vertcat(x0, cp))
+        return ca.substitute(expression, ca.vertcat(model.x, cp_symbols), ca.vertcat(x0, cp))
 
     initial_knowns = inputs + exact + parameters
     symbols = ca.vertcat(model.u, *[model.x[v.index] for v in exact], model.p)

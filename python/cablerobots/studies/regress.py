@@ -175,12 +175,13 @@ def select_cases(patterns: list[str] | None, models: list[str] | None = None,
     cases = all_cases(library)
     if not patterns and not models:
         return [c for c in cases if c.in_default_set]
-    wanted = list(patterns or []) + [f"Examples.{m.split('.')[-1]}" for m in models or []]
+    wanted = [(p, f"regression case {p!r}") for p in patterns or []]
+    wanted += [(f"Examples.{m.split('.')[-1]}", f"model {m!r}") for m in models or []]
     chosen = []
-    for pattern in wanted:
+    for pattern, label in wanted:
         found = [c for c in cases if fnmatch.fnmatchcase(c.name, pattern)]
         if not found:
-            raise InputError(f"no regression case {pattern!r} (cases: {', '.join(c.name for c in cases)})")
+            raise InputError(f"{label} not found among the regression cases ({', '.join(c.name for c in cases)})")
         chosen += [c for c in found if c not in chosen]
     return chosen
 
