@@ -30,10 +30,25 @@ def both_modes(fmu, **options):
     return {mode: simulate(fmu, mode, **options) for mode in ("me", "cs")}
 
 
+def unstretched_start_lengths(fmu) -> np.ndarray:
+    """The cable lengths of the FMU's start pose: winch commands that leave every cable
+    unstretched there (the FMU's own default, lHold, carries the static tensions instead)."""
+    from cablerobots.fmu import variables
+    from cablerobots.robot.kinematics import inverse_kinematics
+
+    found = variables(fmu)
+    position = [found[f"rB_0[{k}]"].start for k in (1, 2, 3)]
+    rpy = np.deg2rad([found[f"rpy_0[{k}]"].start for k in (1, 2, 3)])
+    return inverse_kinematics(position, rpy).lengths_m
+
+
 def test_cablar_released_from_its_unstretched_start_runs_in_both_modes(cablar_fmu):
     """Constant winch lengths (the unstretched lengths of the start pose): the platform drops
     onto its cables, which snap taut, go slack and catch it again."""
-    runs = both_modes(cablar_fmu, stop_time=0.6, outputs=POSITION + TENSIONS, output_interval=0.01)
+    t = np.array([0.0, 0.6])
+    commands = np.tile(unstretched_start_lengths(cablar_fmu), (len(t), 1))
+    signal = input_signal(t, {f"lCmd[{i + 1}]": commands[:, i] for i in range(N_CABLES)})
+    runs = both_modes(cablar_fmu, stop_time=0.6, inputs=signal, outputs=POSITION + TENSIONS, output_interval=0.01)
     me, cs = runs["me"], runs["cs"]
     assert me["time"].iloc[-1] == pytest.approx(0.6)
     np.testing.assert_allclose(me["time"], cs["time"])
@@ -47,12 +62,8 @@ def test_cablar_released_from_its_unstretched_start_runs_in_both_modes(cablar_fm
 def test_cablar_sudden_slack_of_a_paid_out_cable(cablar_fmu):
     """Cable 1 is paid out by 5 cm at once (a step of the input at t = 0.1 s, an input event
     in ME): it goes slack at once, and the platform falls towards the other cables."""
-    from cablerobots.fmu import variables
-
-    found = variables(cablar_fmu)
-    lengths = np.array([found[f"lCmd[{i}]"].start for i in range(1, N_CABLES + 1)])
     t = np.array([0.0, 0.1, 0.1, 0.4])
-    commands = np.tile(lengths, (4, 1))
+    commands = np.tile(unstretched_start_lengths(cablar_fmu), (len(t), 1))
     commands[2:, 0] += 0.05
     signal = input_signal(t, {f"lCmd[{i + 1}]": commands[:, i] for i in range(N_CABLES)})
     runs = both_modes(cablar_fmu, stop_time=0.4, inputs=signal, outputs=POSITION + TENSIONS, output_interval=0.01)
@@ -61,8 +72,11 @@ def test_cablar_sudden_slack_of_a_paid_out_cable(cablar_fmu):
     after = (t > 0.12) & (t < 0.25)  # before the platform, pulled away by the others, takes up the 5 cm
     assert np.max(me["T[1]"].to_numpy()[after]) < 1e-3, "the paid-out cable is slack"
     # CS takes the step at the communication point after it (fmpy holds the value before a
-    # duplicated time), 10 ms after ME: the platform positions differ by that much motion
-    assert np.max(np.abs(me[POSITION].to_numpy() - cs[POSITION].to_numpy())) < 2e-3
+    # duplicated time), 10 ms after ME: the platform positions differ by that much motion.
+    # ME records the input event at t = 0.1 s twice (before and after it).
+    me_grid = me.drop_duplicates("time", keep="last")
+    np.testing.assert_allclose(me_grid["time"], cs["time"])
+    assert np.max(np.abs(me_grid[POSITION].to_numpy() - cs[POSITION].to_numpy())) < 2e-3
 
 
 def test_free_drop_and_snap_taut_with_rebounds(cable_fmus):

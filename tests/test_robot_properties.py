@@ -11,7 +11,7 @@ import csv
 import io
 
 import numpy as np
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from cablerobots.errors import InputError
@@ -65,6 +65,10 @@ def test_length_jacobian_from_the_structure_matrix_matches_finite_differences(po
 @PROPERTIES
 @given(st.lists(st.floats(-1, 1), min_size=48, max_size=48), st.lists(st.floats(6.0, 500.0), min_size=8, max_size=8),
        st.sampled_from(["floor", "mid", 100.0]))
+# found by hypothesis: every tension on the floor, a degenerate vertex quadprog once called inconsistent
+@example(entries=[0.0] * 6 + [1.0] + [0.0] * 4 + [1.0, 1.0] + [0.0] * 4 + [1.0] + [0.0] * 7
+         + [0.44291899977176974, 1e-15, 0.0, 0.5663640876503284, -0.10094026063119466, 0.0, 0.22284981289784755]
+         + [0.0] * 5 + [1.0] + [0.0] * 9 + [1.0], feasible=[6.0] * 8, reference="floor")
 def test_tension_distribution_stays_within_its_bounds_and_balances_the_wrench(entries, feasible, reference):
     """Any wrench made by tensions within [6, 500] N through a full-rank 6 x 8 structure
     matrix gets tensions within the bounds that produce it."""

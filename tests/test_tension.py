@@ -118,15 +118,17 @@ def test_table4_as_printed_with_x_zero_is_unreachable():
     message = str(error.value)
     assert (
         message
-        == "pose (0, -2.5, 1.36) m is unreachable: no tensions in [6, 500] N balance the platform"
+        == "pose (0, -2.5, 1.36) m is unreachable (outside the wrench-feasible workspace): no tensions in"
+        " [6, 500] N balance the platform; cable 6 would go slack (it would need -46 N)"
     )
 
 
 def test_too_low_ceiling_makes_a_pose_unreachable_and_names_bounds_and_orientation():
     with pytest.raises(
         InputError,
-        match=r"^pose \(0\.4, 0, 2\) m, rpy \(1, 0, 0\) deg is unreachable: "
-        r"no tensions in \[6, 20\] N balance the platform$",
+        match=r"^pose \(0\.4, 0, 2\) m, rpy \(1, 0, 0\) deg is unreachable \(outside the wrench-feasible "
+        r"workspace\): no tensions in \[6, 20\] N balance the platform; cable 8 would need 52\.9 N, above "
+        r"the 20 N limit$",
     ):
         solve_tensions([0.4, 0.0, 2.0], np.deg2rad([1.0, 0.0, 0.0]), t_max_n=20.0)
 

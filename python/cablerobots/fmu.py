@@ -25,6 +25,7 @@ from __future__ import annotations
 import functools
 import itertools
 import shutil
+import signal
 import threading
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
@@ -255,6 +256,7 @@ def _cvode_class():
         def __init__(self, model, md, inputs, start_time: float, stop_time: float, relative_tolerance: float,
                      jacobian: bool):
             self.failure: tuple[float, BaseException] | None = None
+            self.interrupted: list = []  # Ctrl-C received (see _interrupts_deferred)
             self.input_event_time = -np.inf
             super().__init__(
                 nx=md.numberOfContinuousStates, nz=md.numberOfEventIndicators,
@@ -272,6 +274,8 @@ def _cvode_class():
             return -1  # unrecoverable: CVode stops and step() reports the failure
 
         def _apply(self, t, y) -> None:
+            if self.interrupted:
+                raise KeyboardInterrupt
             self.set_time(t)
             self.input.apply(t, discrete=False, after_event=t <= self.input_event_time)
             if not self.discrete:
@@ -343,6 +347,26 @@ def _cvode_class():
     return _CVode
 
 
+@contextmanager
+def _interrupts_deferred() -> Iterator[list]:
+    """Ctrl-C while CVode integrates lands in one of its Python callbacks, where ctypes prints
+    and drops any exception. In the main thread, with Python's own handler in place, SIGINT
+    only marks the returned list meanwhile; the callbacks read it and stop the solver, and
+    KeyboardInterrupt is raised here afterwards."""
+    if (threading.current_thread() is not threading.main_thread()
+            or signal.getsignal(signal.SIGINT) is not signal.default_int_handler):
+        yield []
+        return
+    received: list = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: received.append(signum))
+    try:
+        yield received
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if received:
+        raise KeyboardInterrupt
+
+
 class _SolverFailure(Exception):
     def __init__(self, time: float, cause: BaseException):
         super().__init__(time, cause)
@@ -384,50 +408,52 @@ def _simulate_me(model, md, signal, start_values: dict, start_time: float, stop_
     solver = _cvode_class()(model, md, inputs, start_time, stop_time, relative_tolerance, jacobian)
     recorder = Recorder(fmu=model, modelDescription=md, variableNames=output, interval=output_interval)
     time, n_steps = start_time, 0
-    try:
-        while True:
-            recorder.sample(time)
-            if time > stop_time or isclose(time, stop_time):
-                break
-            next_regular = start_time + (n_steps + 1) * output_interval
-            next_point = next_regular
-            next_input_event = inputs.nextEvent(time)
-            if next_point > next_input_event and not isclose(next_point, next_input_event):
-                next_point = next_input_event
-            if next_event_defined and next_point > next_event_time and not isclose(next_point, next_event_time):
-                next_point = next_event_time
-            if next_point > stop_time and not isclose(next_point, stop_time):
-                next_point = stop_time
-            input_event = isclose(next_point, next_input_event)
-            time_event = next_event_defined and isclose(next_point, next_event_time)
+    with _interrupts_deferred() as received:
+        solver.interrupted = received
+        try:
+            while True:
+                recorder.sample(time)
+                if time > stop_time or isclose(time, stop_time):
+                    break
+                next_regular = start_time + (n_steps + 1) * output_interval
+                next_point = next_regular
+                next_input_event = inputs.nextEvent(time)
+                if next_point > next_input_event and not isclose(next_point, next_input_event):
+                    next_point = next_input_event
+                if next_event_defined and next_point > next_event_time and not isclose(next_point, next_event_time):
+                    next_point = next_event_time
+                if next_point > stop_time and not isclose(next_point, stop_time):
+                    next_point = stop_time
+                input_event = isclose(next_point, next_input_event)
+                time_event = next_event_defined and isclose(next_point, next_event_time)
 
-            state_event, _, time = solver.step(time, next_point)
-            model.time_reached = time
-            model.setTime(time)
-            inputs.apply(time, discrete=False)
-            if isclose(time, next_regular):
-                n_steps += 1
-            step_event = False
-            if md.modelExchange.needsCompletedIntegratorStep:
-                step_event, terminate = model.completedIntegratorStep()
-                if terminate:
+                state_event, _, time = solver.step(time, next_point)
+                model.time_reached = time
+                model.setTime(time)
+                inputs.apply(time, discrete=False)
+                if isclose(time, next_regular):
+                    n_steps += 1
+                step_event = False
+                if md.modelExchange.needsCompletedIntegratorStep:
+                    step_event, terminate = model.completedIntegratorStep()
+                    if terminate:
+                        break
+                if input_event or time_event or state_event or step_event:
+                    recorder.sample(time, force=True)
+                    model.enterEventMode()
+                    if input_event:
+                        inputs.apply(time=time, after_event=True)
+                        solver.input_event_time = time
+                    terminate, next_event_defined, next_event_time = update_discrete_states()
+                    if terminate:
+                        break
+                    model.enterContinuousTimeMode()
+                    solver.reset(time)
+                if step_finished is not None and not step_finished(time, recorder):
                     break
-            if input_event or time_event or state_event or step_event:
-                recorder.sample(time, force=True)
-                model.enterEventMode()
-                if input_event:
-                    inputs.apply(time=time, after_event=True)
-                    solver.input_event_time = time
-                terminate, next_event_defined, next_event_time = update_discrete_states()
-                if terminate:
-                    break
-                model.enterContinuousTimeMode()
-                solver.reset(time)
-            if step_finished is not None and not step_finished(time, recorder):
-                break
-        model.terminate()
-    finally:
-        del solver
+            model.terminate()
+        finally:
+            del solver
     return recorder.result()
 
 

@@ -143,11 +143,18 @@ def _solve_qp(
     n = a.shape[1]
     # quadprog: minimise 1/2 xᵀGx - aᵀx subject to Cᵀx >= b, the first meq rows equalities.
     constraints = np.hstack([a.T, np.eye(n), -np.eye(n)])
-    bounds = np.concatenate([wrench, np.full(n, t_min), np.full(n, -t_max)])
-    try:
-        solution = quadprog.solve_qp(np.eye(n), reference, constraints, bounds, a.shape[0])[0]
-    except ValueError as exc:  # "constraints are inconsistent, no solution"
-        raise _Infeasible(str(exc)) from exc
+    solution = None
+    # A wrench that only tensions on the bounds produce (a degenerate vertex) can be declared
+    # inconsistent by rounding: try again with the bounds widened by the tolerance checked below.
+    for slack in (0.0, 0.5 * _BOUND_ATOL_N):
+        bounds = np.concatenate([wrench, np.full(n, t_min - slack), np.full(n, -t_max - slack)])
+        try:
+            solution = quadprog.solve_qp(np.eye(n), reference, constraints, bounds, a.shape[0])[0]
+            break
+        except ValueError as exc:  # "constraints are inconsistent, no solution"
+            error = str(exc)
+    if solution is None:
+        raise _Infeasible(error)
     if np.any(solution < t_min - _BOUND_ATOL_N) or np.any(solution > t_max + _BOUND_ATOL_N):
         raise _Infeasible("bounds violated")
     return np.clip(solution, t_min, t_max)
