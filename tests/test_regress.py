@@ -40,7 +40,7 @@ def test_every_case_of_the_default_set_has_a_reference_naming_its_signals():
     cases = regress.select_cases(None)
     names = {c.name for c in cases}
     assert {f"Examples.{m.split('.')[-1]}" for m in example_models()} <= names
-    assert {"Sag", "CABLAR.Table4_paper_cs"} <= names
+    assert {"Sag", "CABLAR.Table4_paper_cs", "CABLAR.Table4_series_cs", "CABLAR.Table4_paper_cosim"} <= names
     for case in cases:
         signals = regress.read_signals(case.name, REFERENCES)
         reference = regress.read_reference(regress.reference_path(case.name, REFERENCES), signals[0])
@@ -50,8 +50,6 @@ def test_every_case_of_the_default_set_has_a_reference_naming_its_signals():
 
 def test_cablar_references_hold_pose_tensions_and_lengths_over_70_s():
     for case in regress.select_cases(["CABLAR.*"]):
-        if not case.in_default_set:
-            continue
         reference = regress.read_reference(regress.reference_path(case.name, REFERENCES))
         assert reference["time"].iloc[-1] == pytest.approx(70.0)
         assert 400 <= len(reference) <= 600

@@ -55,7 +55,6 @@ class Case:
     simulate: Callable[[Settings], pd.DataFrame]  # first column: the abscissa
     along_x: bool = True  # tolerance along the abscissa (time); False for the sag rows
     default_signals: tuple[str, ...] = ()  # when no comparisonSignals.txt exists yet (--update)
-    in_default_set: bool = True  # False: only run when named with --case (no reference stored yet)
 
 
 def reference_root(library: Path | None = None) -> Path:
@@ -138,7 +137,7 @@ def _sag(settings: Settings) -> pd.DataFrame:
     return pd.DataFrame({"length_m": report.table["length_m"], "sag_mm": report.table["model_mm"]})
 
 
-def _cablar_case(rule: str, mode: str, in_default_set: bool = True) -> Case:
+def _cablar_case(rule: str, mode: str) -> Case:
     def run(settings: Settings) -> pd.DataFrame:
         from . import cablar
 
@@ -151,7 +150,7 @@ def _cablar_case(rule: str, mode: str, in_default_set: bool = True) -> Case:
 
     what = "the 1 kHz closed loop" if mode == "cosim" else f"Co-Simulation, {rule} stiffness rule"
     return Case(f"CABLAR.Table4_{rule}_{mode}", f"CABLAR on the 70 s Table 4 trajectory, {what}", run,
-                default_signals=tuple(CABLAR_SIGNALS), in_default_set=in_default_set)
+                default_signals=tuple(CABLAR_SIGNALS))
 
 
 def all_cases(library: Path | None = None) -> list[Case]:
@@ -161,11 +160,7 @@ def all_cases(library: Path | None = None) -> list[Case]:
     cases = [_example_case(model, library) for model in example_models(library)]
     cases.append(Case("Sag", "the sag study: the model's sag at the nine Table 6 lengths", _sag,
                       along_x=False, default_signals=("sag_mm",)))
-    # The series-rule and closed-loop references could not be computed in the session that added these
-    # cases (machine overloaded); create them with `cablerobots regress --update --case 'CABLAR.*'` and
-    # drop in_default_set=False.
-    cases += [_cablar_case("paper", "cs"), _cablar_case("series", "cs", in_default_set=False),
-              _cablar_case("paper", "cosim", in_default_set=False)]
+    cases += [_cablar_case("paper", "cs"), _cablar_case("series", "cs"), _cablar_case("paper", "cosim")]
     return cases
 
 
@@ -174,7 +169,7 @@ def select_cases(patterns: list[str] | None, models: list[str] | None = None,
     """Cases by name or shell pattern (``Examples.*``), or examples by full model name."""
     cases = all_cases(library)
     if not patterns and not models:
-        return [c for c in cases if c.in_default_set]
+        return cases
     wanted = [(p, f"regression case {p!r}") for p in patterns or []]
     wanted += [(f"Examples.{m.split('.')[-1]}", f"model {m!r}") for m in models or []]
     chosen = []
