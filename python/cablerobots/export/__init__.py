@@ -204,9 +204,12 @@ def ensure_fmus(library: str | Path, requests: list[tuple[str, Mapping[str, Any]
             if done:
                 done(model, paths[-1])
         return paths
+    import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    with ProcessPoolExecutor(jobs) as pool:
+    # forkserver, not fork: the caller may run threads (fmpy, a thread pool of simulations), and a
+    # forked child of a multi-threaded process can deadlock on a lock some thread held.
+    with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("forkserver")) as pool:
         futures = {pool.submit(ensure_fmu, library, model, out_dir, backend, modifiers): k
                    for k, (model, modifiers) in enumerate(requests)}
         paths: list[Path | None] = [None] * len(requests)
