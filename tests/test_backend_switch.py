@@ -3,6 +3,7 @@ command's --backend and decides which backend the library-FMU tests export with.
 
 from __future__ import annotations
 
+import os
 import subprocess
 from pathlib import Path
 
@@ -27,8 +28,10 @@ def test_the_switch_is_every_commands_default_backend(argv, monkeypatch):
 def test_make_exports_the_switch():
     show = ["make", "--no-print-directory", "-C", str(ROOT), "--eval", "show-backend: ; @echo $$CABLEROBOTS_BACKEND",
             "show-backend"]
-    assert subprocess.run(show, capture_output=True, text=True, check=True).stdout.strip() == "builtin"
-    chosen = subprocess.run([*show, "BACKEND=openmodelica"], capture_output=True, text=True, check=True)
+    # a make of its own: under `make test BACKEND=...` MAKEFLAGS would hand that choice down
+    env = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL", "CABLEROBOTS_BACKEND")}
+    assert subprocess.run(show, capture_output=True, text=True, check=True, env=env).stdout.strip() == "builtin"
+    chosen = subprocess.run([*show, "BACKEND=openmodelica"], capture_output=True, text=True, check=True, env=env)
     assert chosen.stdout.strip() == "openmodelica"
 
 
