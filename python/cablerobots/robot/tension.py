@@ -143,18 +143,20 @@ def _solve_qp(
     n = a.shape[1]
     # quadprog: minimise 1/2 xᵀGx - aᵀx subject to Cᵀx >= b, the first meq rows equalities.
     constraints = np.hstack([a.T, np.eye(n), -np.eye(n)])
-    solution = None
-    # A wrench that only tensions on the bounds produce (a degenerate vertex) can be declared
-    # inconsistent by rounding: try again with the bounds widened by the tolerance checked below.
-    for slack in (0.0, 0.5 * _BOUND_ATOL_N):
+
+    def solve(slack: float) -> np.ndarray:
         bounds = np.concatenate([wrench, np.full(n, t_min - slack), np.full(n, -t_max - slack)])
+        return quadprog.solve_qp(np.eye(n), reference, constraints, bounds, a.shape[0])[0]
+
+    try:
+        solution = solve(0.0)
+    except ValueError:  # "constraints are inconsistent, no solution"
+        # A wrench that only tensions on the bounds produce (a degenerate vertex) can be declared
+        # inconsistent by rounding: try again with the bounds widened by the tolerance checked below.
         try:
-            solution = quadprog.solve_qp(np.eye(n), reference, constraints, bounds, a.shape[0])[0]
-            break
-        except ValueError as exc:  # "constraints are inconsistent, no solution"
-            error = str(exc)
-    if solution is None:
-        raise _Infeasible(error)
+            solution = solve(0.5 * _BOUND_ATOL_N)
+        except ValueError as exc:
+            raise _Infeasible(str(exc)) from exc
     if np.any(solution < t_min - _BOUND_ATOL_N) or np.any(solution > t_max + _BOUND_ATOL_N):
         raise _Infeasible("bounds violated")
     return np.clip(solution, t_min, t_max)
