@@ -55,18 +55,41 @@ class FmuVariable:
     description: str | None
 
 
+# Model descriptions read before, newest last: CABLAR's takes fmpy 0.5-0.7 s to parse, and a
+# run reads it up to three times (the feed-forward's cable data, the run, the benchmark).
+_DESCRIPTIONS: dict[tuple, object] = {}
+_DESCRIPTIONS_LOCK = threading.Lock()
+_DESCRIPTIONS_KEPT = 8
+
+
 def read_description(fmu: str | Path):
-    """fmpy's model description of ``fmu``; a missing or broken file is an :class:`InputError`."""
+    """fmpy's model description of ``fmu``; a missing or broken file is an :class:`InputError`.
+
+    The description is parsed once per version of the file (its path, size and modification
+    time) and then shared: treat it as read-only."""
     from fmpy import read_model_description
 
     fmu = Path(fmu)
     if not fmu.is_file():
         raise InputError(f"FMU {fmu} does not exist (build it with cablerobots export or cablerobots fmus)")
+    stat = fmu.stat()
+    key = (str(fmu.resolve()), stat.st_size, stat.st_mtime_ns, stat.st_ino)
+    with _DESCRIPTIONS_LOCK:
+        md = _DESCRIPTIONS.get(key)
+    if md is not None:
+        return md
     try:
-        return read_model_description(str(fmu))
+        md = read_model_description(str(fmu))
     except Exception as err:  # zipfile.BadZipFile, KeyError (no modelDescription.xml), XML errors
         reason = _first_line(err)
         raise InputError(f"{fmu} is not a readable FMU ({reason}); rebuild it") from None
+    with _DESCRIPTIONS_LOCK:
+        for old in [k for k in _DESCRIPTIONS if k[0] == key[0]]:  # an older build of this file
+            del _DESCRIPTIONS[old]
+        _DESCRIPTIONS[key] = md
+        while len(_DESCRIPTIONS) > _DESCRIPTIONS_KEPT:
+            del _DESCRIPTIONS[next(iter(_DESCRIPTIONS))]
+    return md
 
 
 def variables(fmu: str | Path) -> dict[str, FmuVariable]:

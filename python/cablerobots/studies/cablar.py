@@ -160,14 +160,15 @@ class PoseController:
 def run_cosim(fmu: Path, trajectory: Trajectory, commands, progress: bool = True,
               controller: PoseController | None = None, step_s: float = COSIM_STEP_S) -> pd.DataFrame:
     """Closed loop at 1 kHz through fmpy's FMU2Slave (Co-Simulation)."""
-    from fmpy import extract, read_model_description
+    from fmpy import extract
     from fmpy.fmi2 import FMU2Slave
 
+    from ..fmu import read_description
     from ..robot.kinematics import inverse_kinematics
 
     controller = controller or PoseController()
     geometry = CablarGeometry()
-    md = read_model_description(str(fmu))
+    md = read_description(fmu)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     unzipped = extract(str(fmu))
     slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier,

@@ -106,11 +106,9 @@ def read_reference(path: Path, abscissa: str = "time") -> pd.DataFrame:
 
 def simulate_example(fmu: Path, mode: str) -> pd.DataFrame:
     """An example over its default experiment, its outputs at the experiment's interval."""
-    from fmpy import read_model_description
+    from ..fmu import read_description, simulate
 
-    from ..fmu import simulate
-
-    md = read_model_description(str(fmu))
+    md = read_description(fmu)
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
     if not outputs:
         raise InputError(f"{fmu.name} has no outputs to compare")
