@@ -19,6 +19,7 @@ from fmpy import extract, read_model_description, simulate_fmu
 from lxml import etree
 
 from cablerobots.export import ensure_fmu
+from cablerobots.export.codegen import GENERATED_SOURCES
 from cablerobots.library import default_library
 from library_fmus import fmu_dir
 
@@ -113,7 +114,7 @@ def test_a_c_compiler_alone_builds_the_library_fmu(library_fmu, tmp_path):
                             env={"PATH": os.environ["PATH"], "LANG": "C"})
     assert result.returncode == 0, result.stderr[-2000:]
     ours = [line for line in result.stderr.splitlines()
-            if "warning" in line and not line.startswith("model_funcs.c")]
+            if "warning" in line and not line.startswith(GENERATED_SOURCES)]
     assert ours == [], ours  # the wrapper and solver compile cleanly as C99
     rebuilt = _repack(unzipped, tmp_path / library_fmu.name)
     outputs = [v.name for v in md.modelVariables if v.causality == "output"][:6]

@@ -42,7 +42,9 @@ def platform_folder() -> str:
 
 # The generated model code is long straight-line code: -O1 compiles it in about half the time
 # of -O2 and runs as fast (cablerobots bench); the hand-written wrapper and solver get -O2.
-GENERATED_OPTIMISATION = "-O1"
+# gcc's dominator optimisations spend half the compile time of CABLAR's cr_ode (6700 output
+# writes) in incremental SSA updates and gain nothing measurable on straight-line code.
+GENERATED_OPTIMISATION = ("-O1", "-fno-tree-dominator-opts")
 COMPILE_JOBS = 2
 _CACHE_ENTRIES = 64  # compiled generated objects kept (newest first)
 
@@ -115,7 +117,7 @@ def compile_shared_library(sources: GeneratedSources, optimisation: str = "-O2")
     common = ["-fPIC", "-std=gnu99", "-fvisibility=hidden", "-DCASADI_SYMBOL_EXPORT="]
     jobs = [(WRAPPER_DIR / name, [optimisation, *common], None)
             for name in WRAPPER_SOURCES]
-    jobs += [(c, [GENERATED_OPTIMISATION, *common], object_cache_dir()) for c in sources.c_files]
+    jobs += [(c, [*GENERATED_OPTIMISATION, *common], object_cache_dir()) for c in sources.c_files]
     jobs.sort(key=lambda job: -job[0].stat().st_size)  # the longest first
     with ThreadPoolExecutor(COMPILE_JOBS) as pool:
         objects = list(pool.map(lambda job: _compile_object(cc, job[1], job[0], include_dirs,

@@ -1,6 +1,6 @@
 """C code and modelDescription.xml for an :class:`~cablerobots.export.translate.OdeModel`.
 
-CasADi generates the model functions (``model_funcs.c``); this module writes the tables the
+CasADi generates the model functions (``model_*.c``, see GENERATED_FILES); this module writes the tables the
 FMI wrapper (``c/fmu_wrapper.c``) reads (``model_data.h``) and the model description.
 """
 
@@ -41,8 +41,13 @@ SET_NONE, SET_PARAMETER, SET_INPUT, SET_START = 0, 1, 2, 3
 # and the headers they include (the FMI 2.0 headers come from fmpy, see build.fmi_headers).
 WRAPPER_SOURCES = ("fmu_wrapper.c", "rosenbrock.c", "sparse_lu.c")
 WRAPPER_HEADERS = ("rosenbrock.h", "sparse_lu.h")
-GENERATED_SOURCES = ("model_funcs.c", "model_jac.c")
-GENERATED_HEADERS = ("model_funcs.h", "model_jac.h", "model_data.h")
+# The generated functions go to four files that gcc compiles side by side: the three largest
+# (the Jacobian, the ODE with every output, the directional derivatives) each to its own,
+# the rest together; model_funcs.h includes the other headers.
+GENERATED_FILES = {"model_jac": ("cr_jac",), "model_ode": ("cr_ode",), "model_dir": ("cr_dir",)}
+GENERATED_REST = "model_funcs"
+GENERATED_SOURCES = tuple(f"{name}.c" for name in (GENERATED_REST, *GENERATED_FILES))
+GENERATED_HEADERS = (*(f"{name}.h" for name in (GENERATED_REST, *GENERATED_FILES)), "model_data.h")
 SOURCE_FILES = WRAPPER_SOURCES + GENERATED_SOURCES
 
 
@@ -249,7 +254,8 @@ def _event_functions(model: OdeModel) -> list[ca.Function]:
 def generate(model: OdeModel, model_identifier: str, experiment: Experiment, directory: Path,
              guid: str, fmi_type: str = "me_cs", linear_solver: str = "auto",
              version: str | None = None) -> GeneratedSources:
-    """Write model_funcs.c/.h, model_data.h and modelDescription.xml into ``directory``.
+    """Write the model functions (GENERATED_SOURCES and their headers), model_data.h and
+    modelDescription.xml into ``directory``.
 
     ``linear_solver`` of the Co-Simulation integrator: "auto" (sparse LU when it pays, see
     :func:`.sparsity.plan`), "sparse" or "dense". ``version`` is the library's (the
@@ -257,19 +263,19 @@ def generate(model: OdeModel, model_identifier: str, experiment: Experiment, dir
     directory.mkdir(parents=True, exist_ok=True)
     functions, coloring = model_functions(model, jacobian="auto")
     lu = sparsity.plan(len(coloring.color), coloring.colind, coloring.row, linear_solver)
-    # The Jacobian, the largest function, goes to a file of its own so that gcc can compile
-    # the two files in parallel; model_funcs.h declares both.
     c_files = []
-    for name, members in (("model_funcs", [f for f in functions if f.name() != "cr_jac"]),
-                          ("model_jac", [f for f in functions if f.name() == "cr_jac"])):
-        generator = ca.CodeGenerator(f"{name}.c", {"with_header": True, "casadi_real": "double"})
-        for f in members:
-            generator.add(f)
+    placed = {name: file for file, names in GENERATED_FILES.items() for name in names}
+    for file in (GENERATED_REST, *GENERATED_FILES):
+        # a file is written even when none of its functions exist (SOURCE_FILES is fixed)
+        generator = ca.CodeGenerator(f"{file}.c", {"with_header": True, "casadi_real": "double"})
+        for f in functions:
+            if placed.get(f.name(), GENERATED_REST) == file:
+                generator.add(f)
         generator.generate(str(directory) + "/")
-        _make_portable(directory / f"{name}.c")
-        c_files.append(directory / f"{name}.c")
-    header = directory / "model_funcs.h"
-    header.write_text(header.read_text() + '#include "model_jac.h"\n')
+        _make_portable(directory / f"{file}.c")
+        c_files.append(directory / f"{file}.c")
+    header = directory / f"{GENERATED_REST}.h"
+    header.write_text(header.read_text() + "".join(f'#include "{file}.h"\n' for file in GENERATED_FILES))
     variables = ordered_variables(model)
     flops = {f.name(): arithmetic_operations(f) for f in functions if f.name() in ("cr_rhs", "cr_jac")}
     data, guard, rest = _model_data(model, variables, model_identifier, guid, coloring, lu).rpartition("#endif")
