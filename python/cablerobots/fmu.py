@@ -14,7 +14,8 @@ classes that are handed to fmpy explicitly:
   event loop (state, time, step and input events) with that solver, which also takes up to
   MAX_SOLVER_STEPS internal steps per output interval instead of fmpy's 500 (stiff cables
   released from an unstretched start made fmpy fail: "mxstep steps taken before reaching
-  tout") and, on request, the FMU's exact Jacobian (directional derivatives).
+  tout") and the FMU's exact Jacobian: ``cablerobots_jacobian`` of a builtin FMU (the dense
+  matrix in one call), or on request one directional derivative per state.
 - CS: fmpy sizes its input-derivative buffer for 9 inputs whatever their number, and takes
   the slope behind the communication point; ``FMU2SlaveRun`` sets the slope of the input
   segment ahead of each step itself.
@@ -22,14 +23,17 @@ classes that are handed to fmpy explicitly:
 
 from __future__ import annotations
 
+import bisect
 import functools
 import itertools
+import json
+import os
 import shutil
 import signal
 import threading
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
-from ctypes import CFUNCTYPE, POINTER, addressof, byref, c_double, c_int, c_uint, c_void_p, cast
+from ctypes import CFUNCTYPE, POINTER, addressof, byref, c_double, c_int, c_long, c_size_t, c_uint, c_void_p, cast
 from dataclasses import dataclass
 from math import isclose
 from pathlib import Path
@@ -43,6 +47,11 @@ MODES = {"me": "ModelExchange", "cs": "CoSimulation"}
 # CVode's internal steps allowed between two output points (fmpy: 500). Stiff cables, slack
 # and snap-taut transitions need many small steps; the limit only stops a run that is stuck.
 MAX_SOLVER_STEPS = 200_000
+# CVode's highest BDF order (CVode: 5). BDF 3 is stable closer to the imaginary axis than BDF 4
+# and 5 (86 against 73 and 51 degrees): on the lightly damped cable and platform modes of CABLAR,
+# orders 4-5 held CVode at 0.4-0.7 ms steps; order 3 takes half as many steps (2 s of Table 4:
+# 2 319 against 4 984).
+MAX_BDF_ORDER = 3
 
 
 @dataclass
@@ -236,37 +245,191 @@ def _instance(fmu: Path, md, mode: str, log: _LogCollector) -> Iterator:
         shutil.rmtree(unzipped, ignore_errors=True)
 
 
+def _dense_jacobian(model):
+    """The FMU's ``cablerobots_jacobian`` (dense df/dx in one call, see fmu_wrapper.c) as a
+    ctypes function, or None when its binary has none (an OpenModelica FMU, an older build)."""
+    try:
+        function = model.dll["cablerobots_jacobian"]  # [] makes a new function object
+    except AttributeError:
+        return None
+    function.argtypes, function.restype = [c_void_p, c_void_p], c_int
+    return function
+
+
+def _raw(model, name: str, argtypes: list):
+    """A new ctypes function object of the FMU's ``name`` (fmpy's own keeps its argtypes), for the
+    calls CVode makes thousands of times: no fmpy wrapper, the status is checked by the caller."""
+    function = model.dll[name]
+    function.argtypes, function.restype = argtypes, c_int
+    return function
+
+
+class _ContinuousInputs:
+    """fmpy's ``Input.apply(t, discrete=False, after_event=...)`` for the right-hand side: the same
+    interpolation formulas on the table transposed once, set with a raw fmi2SetReal into a fixed
+    buffer. A table with repeated times (input events) goes through fmpy's ``Input`` itself."""
+
+    def __init__(self, model, inputs) -> None:
+        self.inputs = inputs
+        self.fast = inputs.t is not None and not getattr(inputs, "set_input_derivatives", False)
+        if not self.fast:
+            return
+        t = np.asarray(inputs.t, dtype=float)
+        self.times = t.tolist()
+        self.fast = not any(isclose(a, b) for a, b in zip(self.times, self.times[1:]))
+        self.set_real = _raw(model, "fmi2SetReal", [c_void_p, c_void_p, c_size_t, c_void_p])
+        self.component = model.component
+        self.groups = []
+        for info in inputs.continuous:
+            if info.values._type_ is not c_double:
+                self.fast = False
+            rows = np.ascontiguousarray(np.asarray(info.table, dtype=float).T)  # one row per time
+            view = np.ctypeslib.as_array(info.values)
+            self.groups.append((addressof(info.vrs), len(info.vrs), addressof(info.values), view, rows))
+
+    def apply(self, time: float, after_event: bool) -> None:
+        if not self.fast:
+            self.inputs.apply(time, discrete=False, after_event=after_event)
+            return
+        times = self.times
+        n = len(times)
+        i = bisect.bisect_left(times, time)
+        for vrs, nvr, values, view, rows in self.groups:
+            if n < 2 or i == 0:
+                view[:] = rows[0]
+            elif i == n:
+                view[:] = rows[-1]
+            else:
+                t0, t1 = times[i - 1], times[i]
+                w0 = (t1 - time) / (t1 - t0)
+                np.add(w0 * rows[i - 1], (1 - w0) * rows[i], out=view)
+            status = self.set_real(self.component, vrs, nvr, values)
+            if status > 1:
+                raise _fmi_error("fmi2SetReal", status)
+
+
+def _fmi_error(function: str, status: int) -> Exception:
+    from fmpy.fmi1 import FMICallException
+
+    return FMICallException(function=function, status=status)
+
+
 @functools.cache
 def _cvode_class():
     """fmpy's CVodeSolver that applies the inputs in the right-hand side, keeps the first
     failure of a callback (a Python exception would otherwise be printed and ignored), may
-    take more steps, and may use the FMU's Jacobian."""
-    from fmpy.sundials import CV_ROOT_RETURN, NV_DATA_S, CVode, CVodeGetRootInfo, CVodeSolver, N_Vector
-    from fmpy.sundials.libraries import sundials_cvode, sundials_sunmatrixdense
-    from fmpy.sundials.sundials_matrix import SUNMatrix
+    take more steps, and uses the FMU's Jacobian: in one call where the binary exports
+    ``cablerobots_jacobian``, else (``jacobian=True``) one directional derivative per column.
+
+    The callbacks CVode makes at every evaluation are lean: C function types with plain
+    pointers (no ctypes objects made per call), raw FMI calls (status checked here), and the
+    inputs set as in fmpy (:class:`_ContinuousInputs`) only when the time changes."""
+    from fmpy.sundials import (
+        CV_BDF,
+        CV_ROOT_RETURN,
+        SUN_COMM_NULL,
+        CVode,
+        CVodeCreate,
+        CVodeGetRootInfo,
+        CVodeSetLinearSolver,
+        CVodeSetMaxNumSteps,
+        CVodeSetMaxStep,
+        CVodeSetNoInactiveRootWarn,
+        CVodeSolver,
+        CVodeSVtolerances,
+        N_VNew_Serial,
+        NV_DATA_S,
+        SUNContext,
+        SUNContext_Create,
+        SUNContext_PushErrHandler,
+        SUNDenseMatrix,
+        SUNErrHandlerFn,
+        SUNLinSol_Dense,
+    )
+    from fmpy.sundials.libraries import sundials_core, sundials_cvode, sundials_sunmatrixdense
     from fmpy.sundials.sundials_types import realtype
 
-    jacobian_type = CFUNCTYPE(c_int, realtype, N_Vector, N_Vector, SUNMatrix, c_void_p, N_Vector, N_Vector, N_Vector)
-    set_jacobian = sundials_cvode["CVodeSetJacFn"]  # [] makes a new function object: no shared argtypes
-    set_jacobian.argtypes, set_jacobian.restype = [c_void_p, jacobian_type], c_int
-    matrix_data = sundials_sunmatrixdense["SUNDenseMatrix_Data"]
-    matrix_data.argtypes, matrix_data.restype = [SUNMatrix], POINTER(realtype)
+    # C types with plain pointers: ctypes hands the callback ints, not N_Vector objects
+    rhs_type = CFUNCTYPE(c_int, realtype, c_void_p, c_void_p, c_void_p)
+    jacobian_type = CFUNCTYPE(c_int, realtype, c_void_p, c_void_p, c_void_p, c_void_p, c_void_p, c_void_p, c_void_p)
+
+    def function(library, name, argtypes, restype=c_int):
+        f = library[name]  # [] makes a new function object: fmpy's keep their argtypes
+        f.argtypes, f.restype = argtypes, restype
+        return f
+
+    cvode_init = function(sundials_cvode, "CVodeInit", [c_void_p, rhs_type, realtype, c_void_p])
+    root_init = function(sundials_cvode, "CVodeRootInit", [c_void_p, c_int, rhs_type])
+    set_jacobian = function(sundials_cvode, "CVodeSetJacFn", [c_void_p, jacobian_type])
+    set_max_order = function(sundials_cvode, "CVodeSetMaxOrd", [c_void_p, c_int])
+    array_pointer = function(sundials_core, "N_VGetArrayPointer", [c_void_p], c_void_p)
+    matrix_data = function(sundials_sunmatrixdense, "SUNDenseMatrix_Data", [c_void_p], c_void_p)
+    counters = {}  # CVode's counters of a run (statistics()), by name
+    for name, cvode_name in (("steps", "CVodeGetNumSteps"), ("rhs", "CVodeGetNumRhsEvals"),
+                             ("jacobians", "CVodeGetNumJacEvals"), ("rhs_fd_jacobian", "CVodeGetNumLinRhsEvals"),
+                             ("lu_factorisations", "CVodeGetNumLinSolvSetups"),
+                             ("error_test_fails", "CVodeGetNumErrTestFails"),
+                             ("newton_iterations", "CVodeGetNumNonlinSolvIters"),
+                             ("newton_failures", "CVodeGetNumNonlinSolvConvFails"), ("root_evals", "CVodeGetNumGEvals")):
+        counters[name] = function(sundials_cvode, cvode_name, [c_void_p, POINTER(c_long)])
+
+    def check(status, name):
+        if status != 0:
+            raise SimulationError(f"CVode setup failed: {name} returned {status}")
 
     class _CVode(CVodeSolver):
         def __init__(self, model, md, inputs, start_time: float, stop_time: float, relative_tolerance: float,
-                     jacobian: bool):
+                     jacobian: bool | None):
+            """fmpy's CVodeSolver.__init__ (BDF, dense LU, tolerances from the nominals) with the
+            callback types above; ``jacobian`` None: the FMU's when it has cablerobots_jacobian."""
             self.failure: tuple[float, BaseException] | None = None
             self.interrupted: list = []  # Ctrl-C received (see _interrupts_deferred)
             self.input_event_time = -np.inf
-            super().__init__(
-                nx=md.numberOfContinuousStates, nz=md.numberOfEventIndicators,
-                get_x=model.getContinuousStates, set_x=model.setContinuousStates, get_dx=model.getDerivatives,
-                get_z=model.getEventIndicators, get_nominals=model.getNominalsOfContinuousStates,
-                set_time=model.setTime, input=inputs, startTime=start_time,
-                maxStep=(stop_time - start_time) / 50.0, relativeTolerance=relative_tolerance,
-                maxNumSteps=MAX_SOLVER_STEPS)
+            self.get_x, self.set_x = model.getContinuousStates, model.setContinuousStates
+            self.get_dx, self.get_z = model.getDerivatives, model.getEventIndicators
+            self.get_nominals, self.set_time = model.getNominalsOfContinuousStates, model.setTime
+            self.input, self.error_info, self.reltol = inputs, None, relative_tolerance
+            self._inputs = _ContinuousInputs(model, inputs)
+            self._input_key = None  # (time, after_event) of the inputs last set by a callback
+            self._component = model.component
+            self._raw_set_time = _raw(model, "fmi2SetTime", [c_void_p, c_double])
+            self._raw_set_x = _raw(model, "fmi2SetContinuousStates", [c_void_p, c_void_p, c_size_t])
+            self._raw_get_dx = _raw(model, "fmi2GetDerivatives", [c_void_p, c_void_p, c_size_t])
+            self.discrete = md.numberOfContinuousStates == 0
+            self.nx = 1 if self.discrete else md.numberOfContinuousStates  # a dummy state (as fmpy)
+            self.nz = md.numberOfEventIndicators
+            self.sunctx = SUNContext()
+            check(SUNContext_Create(SUN_COMM_NULL, byref(self.sunctx)), "SUNContext_Create")
+            self.x, self.abstol = N_VNew_Serial(self.nx, self.sunctx), N_VNew_Serial(self.nx, self.sunctx)
+            self.px, self.pabstol = NV_DATA_S(self.x), NV_DATA_S(self.abstol)
+            self.npabstol = np.ctypeslib.as_array(self.pabstol, (self.nx,))
+            if self.discrete:
+                np.ctypeslib.as_array(self.px, (self.nx,))[:] = 1.0
+                self.npabstol[:] = 1.0
+            else:
+                self.get_x(self.px, self.nx)
+                self.get_nominals(self.pabstol, self.nx)
+            self.npabstol *= self.reltol
+            self.cvode_mem = CVodeCreate(CV_BDF, self.sunctx)
+            self.f_, self.g_ = rhs_type(self.f), rhs_type(self.g)  # members: kept from the GC
+            self.ehfun_ = SUNErrHandlerFn(self.ehfun)
+            check(cvode_init(self.cvode_mem, self.f_, start_time, self.x), "CVodeInit")
+            check(CVodeSVtolerances(self.cvode_mem, relative_tolerance, self.abstol), "CVodeSVtolerances")
+            check(root_init(self.cvode_mem, self.nz, self.g_), "CVodeRootInit")
+            self.A = SUNDenseMatrix(self.nx, self.nx, self.sunctx)
+            self.LS = SUNLinSol_Dense(self.x, self.A, self.sunctx)
+            check(CVodeSetLinearSolver(self.cvode_mem, self.LS, self.A), "CVodeSetLinearSolver")
+            check(CVodeSetMaxStep(self.cvode_mem, (stop_time - start_time) / 50.0), "CVodeSetMaxStep")
+            check(CVodeSetMaxNumSteps(self.cvode_mem, MAX_SOLVER_STEPS), "CVodeSetMaxNumSteps")
+            check(set_max_order(self.cvode_mem, MAX_BDF_ORDER), "CVodeSetMaxOrd")
+            check(CVodeSetNoInactiveRootWarn(self.cvode_mem), "CVodeSetNoInactiveRootWarn")
+            check(SUNContext_PushErrHandler(self.sunctx, self.ehfun_, None), "SUNContext_PushErrHandler")
+            self.jacobian_path = None  # 'dense' (cablerobots_jacobian), 'columns', None: CVode's differences
+            dense = _dense_jacobian(model)
+            if jacobian is None:
+                jacobian = dense is not None
             if jacobian and not self.discrete and md.derivatives:
-                self._use_jacobian(model, md)
+                self._use_jacobian(model, md, dense)
 
         def _fail(self, t: float, err: BaseException) -> int:
             if self.failure is None:
@@ -274,20 +437,31 @@ def _cvode_class():
             return -1  # unrecoverable: CVode stops and step() reports the failure
 
         def _apply(self, t, y) -> None:
+            """Time, inputs at t (after an input event at t: the values after it), states y."""
             if self.interrupted:
                 raise KeyboardInterrupt
-            self.set_time(t)
-            self.input.apply(t, discrete=False, after_event=t <= self.input_event_time)
+            status = self._raw_set_time(self._component, t)
+            if status > 1:
+                raise _fmi_error("fmi2SetTime", status)
+            after_event = t <= self.input_event_time
+            if self._input_key != (t, after_event):
+                self._input_key = None  # unknown while being set (a failure leaves it so)
+                self._inputs.apply(t, after_event)
+                self._input_key = (t, after_event)
             if not self.discrete:
-                self.set_x(NV_DATA_S(y), self.nx)
+                status = self._raw_set_x(self._component, array_pointer(y), self.nx)
+                if status > 1:
+                    raise _fmi_error("fmi2SetContinuousStates", status)
 
         def f(self, t, y, ydot, user_data):
             try:
                 self._apply(t, y)
                 if self.discrete:
-                    np.ctypeslib.as_array(NV_DATA_S(ydot), (self.nx,))[:] = 0.0
+                    np.ctypeslib.as_array(cast(array_pointer(ydot), POINTER(c_double)), (self.nx,))[:] = 0.0
                 else:
-                    self.get_dx(NV_DATA_S(ydot), self.nx)
+                    status = self._raw_get_dx(self._component, array_pointer(ydot), self.nx)
+                    if status > 1:
+                        raise _fmi_error("fmi2GetDerivatives", status)
                 return 0
             except BaseException as err:  # KeyboardInterrupt included: reported after CVode returns
                 return self._fail(t, err)
@@ -296,38 +470,56 @@ def _cvode_class():
             try:
                 self._apply(t, y)
                 self.input.apply(t, continuous=False)
-                self.get_z(gout, self.nz)
+                self.get_z(cast(gout, POINTER(c_double)), self.nz)
                 return 0
             except BaseException as err:
                 return self._fail(t, err)
 
-        def _use_jacobian(self, model, md) -> None:
+        def _use_jacobian(self, model, md, dense) -> None:
             nx = self.nx
-            self._model = model
+            self._dense = dense
+            self.jacobian_path = "dense" if dense is not None else "columns"
             self._unknowns = (c_uint * nx)(*[d.variable.valueReference for d in md.derivatives])
             self._knowns = (c_uint * nx)(*[d.variable.derivative.valueReference for d in md.derivatives])
             self._seed = (c_double * nx)()
+            self._directional = _raw(model, "fmi2GetDirectionalDerivative",
+                                     [c_void_p, c_void_p, c_size_t, c_void_p, c_size_t, c_void_p, c_void_p])
             self.jacobian_ = jacobian_type(self.jacobian)
             if set_jacobian(self.cvode_mem, self.jacobian_) != 0:
                 raise SimulationError("CVode refused the FMU's Jacobian")
 
         def jacobian(self, t, y, fy, matrix, user_data, tmp1, tmp2, tmp3):
-            """Dense df/dx, one column per directional derivative of the FMU (column-major)."""
+            """Dense df/dx into CVode's matrix (column-major, leading dimension nx)."""
             try:
                 self._apply(t, y)
-                nx, model, seed = self.nx, self._model, self._seed
-                first = addressof(matrix_data(matrix).contents)
-                for j in range(nx):
+                first = matrix_data(matrix)
+                if self._dense is not None:
+                    if self._dense(self._component, first) != 0:
+                        raise RuntimeError("the FMU's Jacobian (cablerobots_jacobian) failed")
+                    return 0
+                nx, seed, component = self.nx, self._seed, self._component
+                unknowns, knowns = addressof(self._unknowns), addressof(self._knowns)
+                for j in range(nx):  # one directional derivative per column
                     seed[j] = 1.0
-                    column = cast(first + j * nx * 8, POINTER(c_double))
-                    model.fmi2GetDirectionalDerivative(model.component, self._unknowns, nx, self._knowns, nx,
-                                                       seed, column)
+                    status = self._directional(component, unknowns, nx, knowns, nx, addressof(seed), first + j * nx * 8)
                     seed[j] = 0.0
+                    if status > 1:
+                        raise _fmi_error("fmi2GetDirectionalDerivative", status)
                 return 0
             except BaseException as err:
                 return self._fail(t, err)
 
+        def statistics(self) -> dict[str, int]:
+            """CVode's counters since the start (steps, right-hand sides, Jacobians, ...); the
+            resets at events restart none of them."""
+            out = {}
+            for name, counter in counters.items():
+                value = c_long(0)
+                out[name] = int(value.value) if counter(self.cvode_mem, byref(value)) == 0 else -1
+            return out
+
         def step(self, t, t_next):
+            self._input_key = None  # the event loop sets the inputs between the steps
             if not self.discrete:
                 self.get_x(self.px, self.nx)
             t_ret = realtype(0.0)
@@ -343,6 +535,10 @@ def _cvode_class():
                 message = self.error_info[3] if self.error_info else f"CVode flag {flag}"
                 raise _SolverFailure(t_ret.value, RuntimeError(f"CVode: {message}"))
             return flag > 0, roots, t_ret.value
+
+        def reset(self, time):
+            self._input_key = None
+            super().reset(time)
 
     return _CVode
 
@@ -367,6 +563,19 @@ def _interrupts_deferred() -> Iterator[list]:
         raise KeyboardInterrupt
 
 
+def _append_statistics(counters: dict, time: float) -> None:
+    """With CABLEROBOTS_SOLVER_STATS=<file> in the environment, appends CVode's counters of an ME
+    run as one JSON line (as the FMU does for its Co-Simulation solver; for ``cablerobots bench``)."""
+    path = os.environ.get("CABLEROBOTS_SOLVER_STATS")
+    if not path:
+        return
+    try:
+        with open(path, "a") as f:
+            f.write(json.dumps({"solver": "cvode", **counters, "time": time}) + "\n")
+    except OSError:
+        pass
+
+
 class _SolverFailure(Exception):
     def __init__(self, time: float, cause: BaseException):
         super().__init__(time, cause)
@@ -375,7 +584,7 @@ class _SolverFailure(Exception):
 
 def _simulate_me(model, md, signal, start_values: dict, start_time: float, stop_time: float,
                  output: list[str] | None, output_interval: float, relative_tolerance: float,
-                 step_finished: Callable | None, jacobian: bool):
+                 step_finished: Callable | None, jacobian: bool | None):
     """fmpy's FMI 2.0 Model Exchange loop (``fmpy.simulation.simulateME``, record_events=True)
     with :func:`_cvode_class`'s solver."""
     from fmpy.simulation import (
@@ -453,6 +662,7 @@ def _simulate_me(model, md, signal, start_values: dict, start_time: float, stop_
                     break
             model.terminate()
         finally:
+            _append_statistics({**solver.statistics(), "jacobian": solver.jacobian_path or "differences"}, time)
             del solver
     return recorder.result()
 
@@ -549,7 +759,7 @@ def simulate(
     output_interval: float | None = None,
     relative_tolerance: float | None = None,
     progress: Callable[[float], None] | None = None,
-    jacobian: bool = False,
+    jacobian: bool | None = None,
 ) -> pd.DataFrame:
     """Simulate ``fmu`` in ``mode`` 'me' or 'cs'; returns the recorded variables.
 

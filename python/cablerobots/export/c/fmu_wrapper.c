@@ -912,6 +912,41 @@ fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal
     return fmi2OK;
 }
 
+/* Model Exchange, not FMI: the dense d der(x)/dx, column-major (J[row + NX*col], NX*NX values),
+ * at the instance's time, states and inputs as the importer set them (fmi2SetTime,
+ * fmi2SetContinuousStates, fmi2SetReal), i.e. where fmi2GetDerivatives and
+ * fmi2GetDirectionalDerivative evaluate: the same matrix as NX directional derivatives with
+ * unit seeds on the states, in one call of the compressed Jacobian cr_jac. The inputs are
+ * taken as they are in R: an ME importer moves them itself (u(t) does not depend on x), so
+ * nothing of the Co-Simulation input extrapolation (inputs_at, du) enters.
+ * Returns 0, or 1 when the evaluation fails or gives a value that is not finite (logged). */
+FMI2_Export int cablerobots_jacobian(fmi2Component c, double *J) {
+    Model *m = (Model *)c;
+    int j, k;
+    if (!m || !J) return 1;
+    if (NX == 0) return 0;
+    {
+        const double *in[5] = {&m->time, PTR(OFF_X, NX), PTR(OFF_U, NU), PTR(OFF_P, NP), PTR(OFF_CP, NCPX)};
+        double *out[2] = {m->jac_c, JAC_NSYMBOLIC > 0 ? m->jac_c + NX * (JAC_NCOLORS + 1) : NULL};
+        if (call(m, cr_jac, 5, in, 2, out)) {
+            fail(m, "%s", "evaluating the Jacobian failed");
+            return 1;
+        }
+    }
+    memset(J, 0, sizeof(double) * NX * NX);
+    for (j = 0; j < NX; j++)
+        for (k = JAC_COLIND[j]; k < JAC_COLIND[j + 1]; k++) {
+            double v = m->jac_c[JAC_SOURCE[k]];
+            if (!isfinite(v)) {
+                logmsg(m, fmi2Error, "logStatusError", "t = %.17g: the Jacobian entry d der(%s)/d %s is %s",
+                       m->time, VAR_NAME[OFF_X + JAC_ROW[k]], VAR_NAME[OFF_X + j], v != v ? "NaN" : "infinite");
+                return 1;
+            }
+            J[JAC_ROW[k] + j * NX] = v;
+        }
+    return 0;
+}
+
 /* ------------------------------------------------------------------ Co-Simulation --- */
 static int has_input_derivatives(const Model *m) {
     int i;
