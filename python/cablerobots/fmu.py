@@ -283,9 +283,8 @@ class _ContinuousInputs:
         for info in inputs.continuous:
             if info.values._type_ is not c_double:
                 self.fast = False
-            rows = np.ascontiguousarray(np.asarray(info.table, dtype=float).T)  # one row per time
-            view = np.ctypeslib.as_array(info.values)
-            self.groups.append((addressof(info.vrs), len(info.vrs), addressof(info.values), view, rows))
+            rows = np.asarray(info.table, dtype=float).T.tolist()  # one row per time (lists: no numpy per call)
+            self.groups.append((addressof(info.vrs), len(info.vrs), info.values, rows))
 
     def apply(self, time: float, after_event: bool) -> None:
         if not self.fast:
@@ -294,16 +293,17 @@ class _ContinuousInputs:
         times = self.times
         n = len(times)
         i = bisect.bisect_left(times, time)
-        for vrs, nvr, values, view, rows in self.groups:
+        for vrs, nvr, values, rows in self.groups:
             if n < 2 or i == 0:
-                view[:] = rows[0]
+                values[:] = rows[0]
             elif i == n:
-                view[:] = rows[-1]
-            else:
+                values[:] = rows[-1]
+            else:  # fmpy's w0 * v0 + w1 * v1
                 t0, t1 = times[i - 1], times[i]
                 w0 = (t1 - time) / (t1 - t0)
-                np.add(w0 * rows[i - 1], (1 - w0) * rows[i], out=view)
-            status = self.set_real(self.component, vrs, nvr, values)
+                w1 = 1 - w0
+                values[:] = [w0 * a + w1 * b for a, b in zip(rows[i - 1], rows[i])]
+            status = self.set_real(self.component, vrs, nvr, addressof(values))
             if status > 1:
                 raise _fmi_error("fmi2SetReal", status)
 
