@@ -85,7 +85,7 @@ class RbLib:
         self.dll.rbt_set_matrix.argtypes = [_dp, ctypes.c_int]
 
     def run(self, pid, x0, t0, tend, par=(), ncomm=1, rtol=1e-6, atol=None, hmax=0.0,
-            h0=0.0, max_steps=0, fd=False, traj=False, reset=False, reuse=0) -> Run:
+            h0=0.0, max_steps=0, fd=False, traj=False, reset=False, reuse=0, method=0) -> Run:
         n = self.dll.rbt_dim(pid)
         x = np.array(x0, dtype=float).reshape(n)
         p = np.zeros(4)
@@ -97,7 +97,8 @@ class RbLib:
         t_out, stats, hinfo = np.zeros(1), np.zeros(8, np.int64), np.zeros(3)
         rc = self.dll.rbt_run(pid, p, t0, tend, ncomm, rtol,
                               None if a is None else a.ctypes.data, hmax, h0, max_steps,
-                              int(fd) | (2 if reset else 0) | (reuse << 8), x, t_out, stats, hinfo,
+                              int(fd) | (2 if reset else 0) | (method << 4) | (reuse << 8),
+                              x, t_out, stats, hinfo,
                               None if tr is None else tr.ctypes.data)
         return Run(rc, x, t_out[0], stats, hinfo,
                    None if tr is None else tr.reshape(ncomm, n))

@@ -203,7 +203,8 @@ static int jac(void *vctx, double t, const double *x, double *J, double *dfdt)
  *   traj     NULL or ncomm*n doubles: state after each call
  *   opt_h0   initial s->h (0 = automatic)
  *   flags    bit 0: no Jacobian function (finite differences); bit 1: rb_reset before
- *            every call; bits 8 and up: jac_reuse (maximum age of a kept Jacobian)
+ *            every call; bits 4..7: s->method (RB_RODAS4, RB_ROS34PW2); bits 8 and up:
+ *            jac_reuse (maximum age of a kept Jacobian)
  * Returns the code of the first failing call (or RB_OK).
  */
 int rbt_run(int id, const double *par, double t0, double tend, long ncomm, double rtol,
@@ -229,6 +230,7 @@ int rbt_run(int id, const double *par, double t0, double tend, long ncomm, doubl
     if (max_steps > 0)
         s->max_steps = max_steps;
     s->jac_reuse = flags >> 8; /* bits 8..: maximum age of a kept Jacobian (0 = off) */
+    s->method = (flags >> 4) & 15;
     for (call = 0; call < ncomm; ++call) {
         long acc0 = s->naccepted;
         double tnext = (call == ncomm - 1) ? tend

@@ -2,6 +2,7 @@
  * rosenbrock.c -- RODAS4: L-stable, stiffly accurate Rosenbrock method of
  * order 4 with embedded order-3 error estimate, 6 stages, with step-size
  * control.  Used by the Co-Simulation interface of the generated FMUs.
+ * Alternatively (s->method = RB_ROS34PW2) the Rosenbrock-W method ROS34PW2, see below.
  *
  * Method and coefficients:
  *   E. Hairer, G. Wanner, "Solving Ordinary Differential Equations II.
@@ -19,6 +20,23 @@
  *   observed order of convergence, and shows that those checks fail when a
  *   single coefficient is perturbed.
 
+ * ROS34PW2 (s->method = RB_ROS34PW2):
+ *   J. Rang, L. Angermann, "New Rosenbrock W-methods of order 3 for partial differential
+ *   algebraic equations of index 1", BIT Numer. Math. 45 (2005) 761-787.  4 stages,
+ *   order 3 with embedded order 2, stiffly accurate, L-stable, and a W-method: the order
+ *   conditions of order 3 (embedded: 2) hold for any matrix in place of J, so J (and df/dt)
+ *   may be lagged over many steps without loss of order.  The coefficients (alpha, Gamma, b,
+ *   b^ form of the paper, 17 digits) are those of the public PETSc implementation
+ *   (src/ts/impls/rosw/rosw.c, TSROSWRA34PW2), cross-checked digit by digit against the
+ *   ROS34PW2 struct of NaBBODES (dkaramit, Rosenbrock/METHOD.hpp) and OrdinaryDiffEq.jl's
+ *   ROS34PW2Tableau as quoted by other public code; all agree on every digit.  They are
+ *   converted below (in 40-digit arithmetic) to the rodas.f form a = alpha Gamma^-1,
+ *   c = diag(1/gamma) - Gamma^-1, m = b Gamma^-1, e = (b - b^) Gamma^-1.
+ *   tests/test_rosenbrock.py transforms them back, compares them with the published values,
+ *   checks the W-method order conditions (two-coloured trees: f and the free matrix) up to
+ *   order 3 (embedded: 2), L-stability and the observed order, also with a lagged J, and
+ *   shows that these checks fail for a perturbed coefficient.
+ *
  * Formulation (as in rodas.f): with W = I/(h*gamma) - J, J = df/dx(t0,x0),
  *   W k_i = f(t0 + alpha_i h, x0 + sum_{j<i} a_ij k_j)
  *           + sum_{j<i} (c_ij / h) k_j + h d_i df/dt(t0,x0),   i = 1..6
@@ -50,8 +68,11 @@
 /* RODAS4 coefficients (rodas.f, ROCOE, METH=1)                              */
 /* ------------------------------------------------------------------------ */
 #define RB_STAGES 6
+#if RB_STAGES > RB_MAX_STAGES
+#error "RB_MAX_STAGES too small"
+#endif
 
-static const double RB_GAMMA = 0.25;
+#define RB_GAMMA 0.25
 
 /* alpha_i = c_i in rodas.f: stage i is evaluated at t0 + alpha_i*h */
 static const double RB_ALPHA[RB_STAGES] = {0.0, 0.386, 0.21, 0.63, 1.0, 1.0};
@@ -88,8 +109,78 @@ static const double RB_B[RB_STAGES] = {
     0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02,
     -0.6878860361058950e+00, 1.0, 1.0};
 
+/* error estimate: err = k_6 (the embedded solution is x1 - k_6) */
+static const double RB_E[RB_STAGES] = {0.0, 0.0, 0.0, 0.0, 0.0, 1.0};
+
 /* exponent of the step-size controller: the error estimate is O(h^4) */
 #define RB_ERR_EXPONENT 0.25
+
+/* ------------------------------------------------------------------------ */
+/* ROS34PW2 coefficients (Rang & Angermann 2005), rodas.f form               */
+/* ------------------------------------------------------------------------ */
+/* The published values (PETSc TSROSWRA34PW2; Gamma with the diagonal gamma):
+ *   gamma = 4.3586652150845900e-01
+ *   alpha_21 = 8.7173304301691801e-01
+ *   alpha_31 = 8.4457060015369423e-01, alpha_32 = -1.1299064236484185e-01
+ *   alpha_41 = 0, alpha_42 = 0, alpha_43 = 1
+ *   gamma_21 = -8.7173304301691801e-01
+ *   gamma_31 = -9.0338057013044082e-01, gamma_32 = 5.4180672388095326e-02
+ *   gamma_41 = 2.4212380706095346e-01, gamma_42 = -1.2232505839045147e+00,
+ *   gamma_43 = 5.4526025533510214e-01
+ *   b  = (2.4212380706095346e-01, -1.2232505839045147e+00, 1.5452602553351020e+00,
+ *         4.3586652150845900e-01)
+ *   b^ = (3.7810903145819369e-01, -9.6042292212423178e-02, 5.0000000000000000e-01,
+ *         2.1793326075422950e-01)
+ * Converted with 40 digits (rounded to 17).  d_4 = gamma_4 = sum_j gamma_4j is 0 to the
+ * digits given (-1e-16 from the rounded values). */
+#define PW_STAGES 4
+#define PW_GAMMA 4.3586652150845900e-01
+static const double PW_ALPHA[PW_STAGES] = {0.0, 8.7173304301691801e-01, 7.3157995778885238e-01,
+                                           1.0};
+static const double PW_D[PW_STAGES] = {4.3586652150845900e-01, -4.3586652150845901e-01,
+                                       -4.1333337623388649e-01, 0.0};
+static const double PW_A[PW_STAGES][PW_STAGES] = {
+    {0.0, 0.0, 0.0, 0.0},
+    {2.0, 0.0, 0.0, 0.0},
+    {1.4192173174557647e+00, -2.5923221167296971e-01, 0.0, 0.0},
+    {4.1847604823191607e+00, -2.8519201735549591e-01, 2.2942803602790417e+00, 0.0}};
+static const double PW_C[PW_STAGES][PW_STAGES] = {
+    {0.0, 0.0, 0.0, 0.0},
+    {-4.5885607205580835e+00, 0.0, 0.0, 0.0},
+    {-4.1847604823191607e+00, 2.8519201735549591e-01, 0.0, 0.0},
+    {-6.3681792001283578e+00, -6.7956209444668362e+00, 2.8700986043310561e+00, 0.0}};
+/* m = b Gamma^-1 (stiffly accurate: = a_4. + e_4 up to the rounding of the published b) */
+static const double PW_B[PW_STAGES] = {4.1847604823191601e+00, -2.8519201735549587e-01,
+                                       2.2942803602790414e+00, 1.0};
+/* e = (b - b^) Gamma^-1: err = sum_i e_i k_i = x1 - (embedded order-2 solution) */
+static const double PW_E[PW_STAGES] = {2.7774994764796811e-01, -1.4032398951759990e+00,
+                                       1.7726301276675507e+00, 5.0e-01};
+
+/* ------------------------------------------------------------------------ */
+/* the methods                                                               */
+/* ------------------------------------------------------------------------ */
+typedef struct {
+    int stages;
+    int w_method;       /* order independent of J and df/dt: a rejection with a kept J also
+                           shrinks h, and df/dt is not renewed while J is kept */
+    int err_stage;      /* >= 0: err = k[err_stage]; -1: err = sum_i e_i k_i */
+    double gamma;
+    double err_exponent; /* 1 / (order of the error estimate) */
+    const double *alpha, *d, *b, *e;
+    const double *a, *c; /* stages x stages, row-major */
+} rb_method;
+
+static const rb_method RB_METHODS[RB_N_METHODS] = {
+    {RB_STAGES, 0, RB_STAGES - 1, RB_GAMMA, RB_ERR_EXPONENT, RB_ALPHA, RB_D, RB_B, RB_E,
+     &RB_A[0][0], &RB_C[0][0]},
+    {PW_STAGES, 1, -1, PW_GAMMA, 1.0 / 3.0, PW_ALPHA, PW_D, PW_B, PW_E, &PW_A[0][0],
+     &PW_C[0][0]},
+};
+
+static const rb_method *method_of(const rb_solver *s)
+{
+    return (s->method >= 0 && s->method < RB_N_METHODS) ? &RB_METHODS[s->method] : NULL;
+}
 
 /* defaults */
 #define RB_DEFAULT_RTOL 1e-6
@@ -236,6 +327,7 @@ rb_solver *rb_create(int n)
     if (!s)
         return NULL;
     s->n = n;
+    s->method = RB_RODAS4;
     s->rtol = RB_DEFAULT_RTOL;
     s->h = 0.0;
     s->hmax = 0.0;
@@ -251,7 +343,7 @@ rb_solver *rb_create(int n)
     s->piv = (int *)malloc(m * sizeof(int));
     s->dfdt = (double *)malloc(m * sizeof(double));
     s->f0 = (double *)malloc(m * sizeof(double));
-    s->k = (double *)malloc((size_t)RB_STAGES * m * sizeof(double));
+    s->k = (double *)malloc((size_t)RB_MAX_STAGES * m * sizeof(double));
     s->ystage = (double *)malloc(m * sizeof(double));
     s->fstage = (double *)malloc(m * sizeof(double));
     s->xnew = (double *)malloc(m * sizeof(double));
@@ -305,7 +397,7 @@ void rb_forget_jacobian(rb_solver *s)
     s->jac_kept = 0;
     s->jac_age = 0;
     s->lu_kept = 0;
-    s->lu_h = 0.0;
+    s->lu_hgamma = 0.0;
 }
 
 int rb_set_linear_solver(rb_solver *s, rb_lsetup_fn lsetup, rb_lsolve_fn lsolve)
@@ -341,26 +433,40 @@ const char *rb_strerror(int code)
     }
 }
 
-int rb_tableau(double *gamma, double *alpha, double *d, double *a, double *c, double *b)
+int rb_method_tableau(int method, double *gamma, double *alpha, double *d, double *a, double *c,
+                      double *b, double *e)
 {
+    const rb_method *M;
     int i, j;
+    if (method < 0 || method >= RB_N_METHODS)
+        return 0;
+    M = &RB_METHODS[method];
     if (gamma)
-        *gamma = RB_GAMMA;
-    for (i = 0; i < RB_STAGES; ++i) {
+        *gamma = M->gamma;
+    for (i = 0; i < RB_MAX_STAGES; ++i) {
+        const int in = i < M->stages;
         if (alpha)
-            alpha[i] = RB_ALPHA[i];
+            alpha[i] = in ? M->alpha[i] : 0.0;
         if (d)
-            d[i] = RB_D[i];
+            d[i] = in ? M->d[i] : 0.0;
         if (b)
-            b[i] = RB_B[i];
-        for (j = 0; j < RB_STAGES; ++j) {
+            b[i] = in ? M->b[i] : 0.0;
+        if (e)
+            e[i] = in ? M->e[i] : 0.0;
+        for (j = 0; j < RB_MAX_STAGES; ++j) {
+            const int inj = in && j < M->stages;
             if (a)
-                a[i * RB_STAGES + j] = RB_A[i][j];
+                a[i * RB_MAX_STAGES + j] = inj ? M->a[i * M->stages + j] : 0.0;
             if (c)
-                c[i * RB_STAGES + j] = RB_C[i][j];
+                c[i * RB_MAX_STAGES + j] = inj ? M->c[i * M->stages + j] : 0.0;
         }
     }
-    return RB_STAGES;
+    return M->stages;
+}
+
+int rb_tableau(double *gamma, double *alpha, double *d, double *a, double *c, double *b)
+{
+    return rb_method_tableau(RB_RODAS4, gamma, alpha, d, a, c, b, NULL);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -430,7 +536,7 @@ static int refresh_dfdt(rb_solver *s, void *ctx, rb_rhs_fn rhs, double t, const 
 /* initial step size (Hairer, Norsett, Wanner I, Sec. II.4)                  */
 /* ------------------------------------------------------------------------ */
 static double initial_step(rb_solver *s, void *ctx, rb_rhs_fn rhs, double t, const double *x,
-                           const double *atol, double hlim)
+                           const double *atol, double hlim, double err_exponent)
 {
     int n = s->n, i;
     double d0 = 0.0, d1 = 0.0, d2 = 0.0, h0, h1, dmax;
@@ -466,7 +572,7 @@ static double initial_step(rb_solver *s, void *ctx, rb_rhs_fn rhs, double t, con
     if (dmax <= 1e-15)
         h1 = fmax(1e-6, h0 * 1e-3);
     else
-        h1 = pow(0.01 / dmax, RB_ERR_EXPONENT);
+        h1 = pow(0.01 / dmax, err_exponent);
     h1 = fmin(100.0 * h0, h1);
     if (!(h1 > 0.0) || !isfinite(h1))
         h1 = h0;
@@ -474,34 +580,35 @@ static double initial_step(rb_solver *s, void *ctx, rb_rhs_fn rhs, double t, con
 }
 
 /* ------------------------------------------------------------------------ */
-/* one RODAS4 step attempt of size h from (t, x); W already factored.       */
-/* Returns 0 (xnew and k_6 computed), 1 recoverable rhs failure,             */
-/* 2 non-finite value, -1 unrecoverable rhs failure.                         */
+/* one step attempt of method M of size h from (t, x); W already factored.  */
+/* Returns 0 (xnew and *errv, the error estimate, computed), 1 recoverable  */
+/* rhs failure, 2 non-finite value, -1 unrecoverable rhs failure.           */
 /* ------------------------------------------------------------------------ */
-static int rodas_stages(rb_solver *s, void *ctx, rb_rhs_fn rhs, double t, double h,
-                        const double *x)
+static int rodas_stages(rb_solver *s, const rb_method *M, void *ctx, rb_rhs_fn rhs, double t,
+                        double h, const double *x, const double **errv)
 {
     int n = s->n, i, j, st;
+    const int ns = M->stages;
     double *y = s->ystage, *f = s->fstage, *k = s->k;
     const double hinv = 1.0 / h;
 
-    for (st = 0; st < RB_STAGES; ++st) {
+    for (st = 0; st < ns; ++st) {
         double *kst = k + (size_t)st * (size_t)n;
-        const double hd = h * RB_D[st];
+        const double hd = h * M->d[st];
         if (st == 0) {
             memcpy(kst, s->f0, (size_t)n * sizeof(double));
         } else {
             int rc;
             memcpy(y, x, (size_t)n * sizeof(double));
             for (j = 0; j < st; ++j) {
-                const double a = RB_A[st][j];
+                const double a = M->a[st * ns + j];
                 const double *kj = k + (size_t)j * (size_t)n;
                 if (a != 0.0)
                     for (i = 0; i < n; ++i)
                         y[i] += a * kj[i];
             }
             s->nfev++;
-            rc = rhs(ctx, t + RB_ALPHA[st] * h, y, f);
+            rc = rhs(ctx, t + M->alpha[st] * h, y, f);
             if (rc < 0)
                 return -1;
             if (rc > 0)
@@ -510,7 +617,7 @@ static int rodas_stages(rb_solver *s, void *ctx, rb_rhs_fn rhs, double t, double
                 return 2;
             memcpy(kst, f, (size_t)n * sizeof(double));
             for (j = 0; j < st; ++j) {
-                const double c = RB_C[st][j] * hinv;
+                const double c = M->c[st * ns + j] * hinv;
                 const double *kj = k + (size_t)j * (size_t)n;
                 for (i = 0; i < n; ++i)
                     kst[i] += c * kj[i];
@@ -530,12 +637,24 @@ static int rodas_stages(rb_solver *s, void *ctx, rb_rhs_fn rhs, double t, double
     }
     for (i = 0; i < n; ++i) {
         double v = x[i];
-        for (st = 0; st < RB_STAGES; ++st)
-            v += RB_B[st] * k[(size_t)st * (size_t)n + (size_t)i];
+        for (st = 0; st < ns; ++st)
+            v += M->b[st] * k[(size_t)st * (size_t)n + (size_t)i];
         s->xnew[i] = v;
     }
     if (!all_finite(s->xnew, n))
         return 2;
+    if (M->err_stage >= 0) {
+        *errv = k + (size_t)M->err_stage * (size_t)n;
+    } else {
+        /* the stage work array is free now */
+        for (i = 0; i < n; ++i) {
+            double v = 0.0;
+            for (st = 0; st < ns; ++st)
+                v += M->e[st] * k[(size_t)st * (size_t)n + (size_t)i];
+            y[i] = v;
+        }
+        *errv = y;
+    }
     return 0;
 }
 
@@ -548,9 +667,13 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
     int n, i, have_f0 = 0, have_prev = 0, fail = FAIL_NONE, reuse, jac_fresh = 0;
     double t, tprev = 0.0, h, hmax, rtol, safety, fac_min, fac_max, h_hold;
     const double *atol;
+    const rb_method *M;
     long max_steps, attempts = 0;
 
     if (!s || !rhs || !tp)
+        return RB_BAD_INPUT;
+    M = method_of(s);
+    if (!M)
         return RB_BAD_INPUT;
     n = s->n;
     t = *tp;
@@ -623,10 +746,12 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
                 continue;
             }
             have_f0 = 1;
-            if (reuse && s->jac_kept && !refresh_dfdt(s, ctx, rhs, t, x))
+            /* a W-method keeps its order with a lagged df/dt too (the augmented Jacobian of the
+             * autonomous form is arbitrary as well): no refresh, one f evaluation less */
+            if (reuse && s->jac_kept && !M->w_method && !refresh_dfdt(s, ctx, rhs, t, x))
                 s->jac_kept = 0; /* f failed just after t: evaluate J and df/dt afresh */
         }
-        if (rem <= hmin || !isfinite(1.0 / (rem * RB_GAMMA))) {
+        if (rem <= hmin || !isfinite(1.0 / (rem * M->gamma))) {
             /* a sliver of an interval (rounding in the caller's time grid): one explicit
              * Euler step; its error rem*|f| is at the level of the rounding of t */
             for (i = 0; i < n; ++i)
@@ -651,7 +776,7 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
             jac_fresh = 1;
         }
         if (h == 0.0) {
-            h = initial_step(s, ctx, rhs, t, x, atol, fmin(rem, hmax));
+            h = initial_step(s, ctx, rhs, t, x, atol, fmin(rem, hmax), M->err_exponent);
             if (h < hmin)
                 h = hmin;
         }
@@ -681,7 +806,8 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
         s->nsteps++;
 
         /* W = I/(h*gamma) - J, factorised once for all stages */
-        if (reuse && s->jac_kept && s->lu_kept && fabs(h_use - s->lu_h) <= 1e-10 * s->lu_h) {
+        if (reuse && s->jac_kept && s->lu_kept &&
+            fabs(h_use * M->gamma - s->lu_hgamma) <= 1e-10 * s->lu_hgamma) {
             rc = 0; /* W of the kept J and, to rounding, of this h: its factors serve again */
         } else if (s->lsetup) {
             /* the caller's solver; it evaluates J (and dfdt) at the first attempt from (t, x) */
@@ -693,7 +819,7 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
                 jac_fresh = 1;
             }
             s->nlu++;
-            rc = s->lsetup(ctx, t, x, jac_ok, 1.0 / (h_use * RB_GAMMA), s->dfdt);
+            rc = s->lsetup(ctx, t, x, jac_ok, 1.0 / (h_use * M->gamma), s->dfdt);
             if (rc < 0 || (!jac_ok && !all_finite(s->dfdt, n))) {
                 s->jac_kept = s->lu_kept = 0;
                 *tp = t;
@@ -701,10 +827,10 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
             }
             s->jac_kept = 1;
             s->lu_kept = (rc == 0);
-            s->lu_h = h_use;
+            s->lu_hgamma = h_use * M->gamma;
         } else {
             const size_t nn = (size_t)n * (size_t)n;
-            const double diag = 1.0 / (h_use * RB_GAMMA);
+            const double diag = 1.0 / (h_use * M->gamma);
             for (i = 0; i < (int)nn; ++i)
                 s->LU[i] = -s->J[i];
             for (i = 0; i < n; ++i)
@@ -712,13 +838,14 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
             s->nlu++;
             rc = lu_factor(s->LU, s->piv, n);
             s->lu_kept = (rc == 0);
-            s->lu_h = h_use;
+            s->lu_hgamma = h_use * M->gamma;
         }
         if (rc != 0) {
             fail = FAIL_SINGULAR;
             ratio = 0.5;
         } else {
-            rc = rodas_stages(s, ctx, rhs, t, h_use, x);
+            const double *errv = NULL;
+            rc = rodas_stages(s, M, ctx, rhs, t, h_use, x, &errv);
             if (rc < 0) {
                 *tp = t;
                 s->h = h;
@@ -731,20 +858,20 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
                 fail = FAIL_NONFINITE;
                 ratio = 0.25;
             } else {
-                err = wrms(s->k + (size_t)(RB_STAGES - 1) * (size_t)n, x, s->xnew, atol, rtol, n);
+                err = wrms(errv, x, s->xnew, atol, rtol, n);
                 if (!isfinite(err)) {
                     fail = FAIL_NONFINITE;
                     ratio = 0.25;
                 } else if (err <= 1.0) {
                     /* ---- accept ---- */
                     const double e = fmax(err, 1e-10);
-                    const double ratio_plain = safety * pow(e, -RB_ERR_EXPONENT);
+                    const double ratio_plain = safety * pow(e, -M->err_exponent);
                     const int was_rejected = s->last_rejected;
                     ratio = ratio_plain;
                     if (s->have_acc) {
                         /* predictive controller of Gustafsson (as in rodas.f) */
                         double rg = (h_use / s->h_acc) * safety *
-                                    pow(s->err_acc / (e * e), RB_ERR_EXPONENT);
+                                    pow(s->err_acc / (e * e), M->err_exponent);
                         if (rg < ratio)
                             ratio = rg;
                     }
@@ -786,7 +913,7 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
                     continue;
                 } else {
                     fail = FAIL_ERROR;
-                    ratio = clampd(safety * pow(err, -RB_ERR_EXPONENT), fac_min, 1.0);
+                    ratio = clampd(safety * pow(err, -M->err_exponent), fac_min, 1.0);
                     if (!s->have_acc)
                         ratio = fmin(ratio, 0.1); /* first step ever: be decisive */
                 }
@@ -797,9 +924,11 @@ int rb_advance(rb_solver *s, void *ctx, rb_rhs_fn rhs, rb_jac_fn jac, double *tp
         s->nrejected++;
         s->last_rejected = 1;
         if (reuse && !jac_fresh) {
-            /* the kept J may be to blame: the same step again with a fresh one */
+            /* the kept J may be to blame: the same step again with a fresh one (RODAS4); a
+             * W-method's estimate is valid with any J, so it also takes the smaller step */
             s->jac_kept = 0;
-            continue;
+            if (!M->w_method || fail == FAIL_SINGULAR)
+                continue;
         }
         h = h_use * ratio;
         if (h < hmin) {
@@ -844,7 +973,7 @@ static const rb_member RB_POINTERS[] = {
     RB_POINTER(atol), RB_POINTER(lsetup), RB_POINTER(lsolve),
     RB_ARRAY(atol_default, double, 1, 0), RB_ARRAY(J, double, 0, 1), RB_ARRAY(LU, double, 0, 1),
     RB_ARRAY(piv, int, 1, 0), RB_ARRAY(dfdt, double, 1, 0), RB_ARRAY(f0, double, 1, 0),
-    RB_ARRAY(k, double, RB_STAGES, 0), RB_ARRAY(ystage, double, 1, 0), RB_ARRAY(fstage, double, 1, 0),
+    RB_ARRAY(k, double, RB_MAX_STAGES, 0), RB_ARRAY(ystage, double, 1, 0), RB_ARRAY(fstage, double, 1, 0),
     RB_ARRAY(xnew, double, 1, 0), RB_ARRAY(xprev, double, 1, 0),
 };
 #define RB_N_POINTERS (sizeof RB_POINTERS / sizeof RB_POINTERS[0])
