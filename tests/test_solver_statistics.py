@@ -13,7 +13,7 @@ from fmpy.fmi2 import FMU2Slave
 from cablerobots.fmu import simulate
 
 
-def _run(fmu, jac_reuse: int | None, stop: float = 2.0, dt: float = 0.01):
+def _run(fmu, jac_reuse: int | None, stop: float = 2.0, dt: float = 0.01, method: int | None = None):
     """doStep loop on a fresh instance; returns the final states' outputs and the counters."""
     md = read_model_description(str(fmu))
     slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu)),
@@ -22,7 +22,11 @@ def _run(fmu, jac_reuse: int | None, stop: float = 2.0, dt: float = 0.01):
     dll.cablerobots_solver_statistics.argtypes = [ctypes.c_void_p, ctypes.c_void_p]
     dll.cablerobots_solver_reuse.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_double]
     slave.instantiate()
-    if jac_reuse is not None:
+    if method is not None:
+        dll.cablerobots_solver_method.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_double]
+        assert dll.cablerobots_solver_method(slave.component, method, jac_reuse or 0, 0.0) == 0
+        assert dll.cablerobots_solver_method(slave.component, 7, 0, 0.0) == -1  # no such method
+    elif jac_reuse is not None:
         assert dll.cablerobots_solver_reuse(slave.component, jac_reuse, 0.0) == 0
     slave.setupExperiment(tolerance=1e-8, startTime=0.0)
     slave.enterInitializationMode()
@@ -65,3 +69,17 @@ def test_statistics_file(models, tmp_path, monkeypatch):
     line = json.loads(stats.read_text().strip().splitlines()[-1])
     assert line["time"] == 1.0 and line["steps"] == line["accepted"] + line["rejected"]
     assert line["jacobians"] == line["accepted"] and line["jac_reuse"] == 0
+
+
+def test_w_method_through_the_fmu(models):
+    # ROS34PW2 (method 1), chosen at run time: 4 stages instead of 6, and with reuse one
+    # Jacobian for up to 50 steps; the same answer as RODAS4 to the tolerance
+    fmu = models.fmu("StiffLinear")
+    plain, plain_counts = _run(fmu, None)
+    w, w_counts = _run(fmu, 0, method=1)
+    kept, counts = _run(fmu, 50, method=1)
+    np.testing.assert_allclose(w, plain, rtol=1e-6)
+    np.testing.assert_allclose(kept, plain, rtol=1e-6)
+    assert w_counts[4] == w_counts[1] and w_counts[5] == w_counts[0]  # fresh J and LU every step
+    assert w_counts[3] < 6 * w_counts[0]  # fewer than RODAS4's 6 evaluations per step
+    assert counts[4] <= counts[1] / 40 + 1 and counts[5] < w_counts[5]

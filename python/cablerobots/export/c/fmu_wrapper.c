@@ -45,6 +45,12 @@
 #ifndef CR_JAC_REUSE
 #define CR_JAC_REUSE 0
 #endif
+/* Co-Simulation: the integration method (rosenbrock.h: RB_RODAS4 = 0, RB_ROS34PW2 = 1, the
+ * Rosenbrock-W method that tolerates a lagged J); cablerobots_solver_method() sets it, and
+ * with it the reuse, per instance. */
+#ifndef CR_SOLVER_METHOD
+#define CR_SOLVER_METHOD RB_RODAS4
+#endif
 #ifndef CR_RHS_FLOPS /* operation counts of cr_rhs and cr_jac (model_data.h; -1: not counted) */
 #define CR_RHS_FLOPS -1
 #define CR_JAC_FLOPS -1
@@ -112,6 +118,7 @@ typedef struct {
 #endif
     double tolerance;
     int tolerance_defined;
+    int method;     /* the solver's method (CR_SOLVER_METHOD unless cablerobots_solver_method) */
     int jac_reuse;  /* the solver's jac_reuse (CR_JAC_REUSE unless cablerobots_solver_reuse) */
     double h_hold;  /* the solver's h_hold (0: its default) */
     /* first-order input derivatives (fmi2SetRealInputDerivatives): during a step the
@@ -352,6 +359,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     for (i = 0; i < NVR; i++) m->R[i] = R_START[i];
     m->state = ST_INSTANTIATED;
     m->tolerance = 1e-6;
+    m->method = CR_SOLVER_METHOD;
     m->jac_reuse = CR_JAC_REUSE;
     return m;
 }
@@ -401,6 +409,7 @@ static fmi2Status create_solver(Model *m) {
     m->rb = rb_create(NX);
     if (!m->rb) return fail(m, "%s", "out of memory for the integrator");
     m->rb->rtol = m->tolerance;
+    m->rb->method = m->method;
     m->rb->jac_reuse = m->jac_reuse;
     if (m->h_hold > 0) m->rb->h_hold = m->h_hold;
     for (i = 0; i < NX; i++) m->atol[i] = m->tolerance * STATE_NOMINAL[i];
@@ -1462,8 +1471,8 @@ static void append_solver_statistics(Model *m) {
     if (!f) return;
     fprintf(f, "{\"steps\": %ld, \"accepted\": %ld, \"rejected\": %ld, \"rhs\": %ld, "
                "\"jacobians\": %ld, \"lu_factorisations\": %ld, \"dense_fallbacks\": %ld, "
-               "\"jac_reuse\": %d, \"time\": %.17g}\n",
-            v[0], v[1], v[2], v[3], v[4], v[5], v[6], m->rb->jac_reuse, m->time);
+               "\"jac_reuse\": %d, \"method\": %d, \"time\": %.17g}\n",
+            v[0], v[1], v[2], v[3], v[4], v[5], v[6], m->rb->jac_reuse, m->rb->method, m->time);
     fclose(f);
 }
 
@@ -1481,4 +1490,15 @@ FMI2_Export int cablerobots_solver_reuse(fmi2Component c, int jac_reuse, double 
         rb_forget_jacobian(m->rb);
     }
     return 0;
+}
+
+/* Sets the method of the Co-Simulation solver (RB_RODAS4 = 0, RB_ROS34PW2 = 1) together with
+ * its Jacobian reuse (as cablerobots_solver_reuse), at any time after fmi2Instantiate, so that
+ * a benchmark can compare the methods in one process.  Returns 0, or -1 for a bad argument. */
+FMI2_Export int cablerobots_solver_method(fmi2Component c, int method, int jac_reuse, double h_hold) {
+    Model *m = (Model *)c;
+    if (!m || method < 0 || method >= RB_N_METHODS || jac_reuse < 0) return -1;
+    m->method = method;
+    if (m->rb) m->rb->method = method;
+    return cablerobots_solver_reuse(c, jac_reuse, h_hold);
 }
