@@ -47,7 +47,10 @@
 #endif
 /* Co-Simulation: the integration method (rosenbrock.h: RB_RODAS4 = 0, RB_ROS34PW2 = 1, the
  * Rosenbrock-W method that tolerates a lagged J); cablerobots_solver_method() sets it, and
- * with it the reuse, per instance. */
+ * with it the reuse, per instance.  RODAS4 by default: on CABLAR (70 s, 10 ms steps, rtol
+ * 1e-6) ROS34PW2 with jac_reuse 20 takes about 22% less CPU (2241 Jacobians and 9150 LUs for
+ * 37318 steps, against 16733/16805/16805) but is 8-16 times less accurate against an
+ * rtol-1e-9 reference; at equal accuracy (rtol 1e-7) it takes about 1.75 times the CPU. */
 #ifndef CR_SOLVER_METHOD
 #define CR_SOLVER_METHOD RB_RODAS4
 #endif
