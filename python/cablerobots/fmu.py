@@ -788,9 +788,12 @@ def simulate(
 
     ``outputs`` defaults to the FMU's outputs; ``inputs`` is a structured array as made by
     :func:`input_signal`; ``progress`` is called with the simulation time at every output.
-    ME integrates with CVode (BDF) at ``relative_tolerance`` (default 1e-5, or the FMU's
-    default experiment), with CVode's finite-difference Jacobian, or the FMU's exact one
-    (directional derivatives, one call per state) when ``jacobian`` is True. A failure
+    ME integrates with CVode (BDF, order 3 at most) at ``relative_tolerance`` (default 1e-5,
+    or the FMU's default experiment). Its Jacobian: ``jacobian`` None (default) takes the FMU's
+    exact one where the binary exports ``cablerobots_jacobian`` (builtin FMUs; the dense matrix
+    in one call), else CVode's finite differences; True takes the FMU's exact one in any case
+    (one directional derivative per state without that export); False always takes CVode's
+    finite differences. A failure
     raises :class:`SimulationError` naming the FMU's message and the time reached.
     Safe to call from several threads at once.
     """
