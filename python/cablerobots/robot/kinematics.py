@@ -93,18 +93,27 @@ def structure_matrix(unit_vectors: ArrayLike, lever_arms_m: ArrayLike) -> np.nda
     Parameters
     ----------
     unit_vectors
-        u_i, shape (n, 3), platform -> pulley.
+        u_i, shape (n, 3) (or (..., n, 3) for many poses at once), platform -> pulley.
     lever_arms_m
-        R·pP_i in the world frame, shape (n, 3), m.
+        R·pP_i in the world frame, the same shape, m.
 
     Returns
     -------
     numpy.ndarray
-        Shape (6, n).
+        Shape (6, n) (or (..., 6, n)).
     """
     u = np.asarray(unit_vectors, dtype=float)
     arms = np.asarray(lever_arms_m, dtype=float)
-    return np.vstack([u.T, np.cross(arms, u).T])
+    moments = _cross(arms, u)
+    return np.concatenate([np.swapaxes(u, -1, -2), np.swapaxes(moments, -1, -2)], axis=-2)
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b over the last axis (length 3), written out: the same products and differences as
+    ``np.cross`` without its per-call overhead (moveaxis, broadcasting checks)."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
 def inverse_kinematics(
@@ -142,11 +151,7 @@ def inverse_kinematics(
     cable_vectors = geometry.pulley_points_m - attachment_points
     lengths = np.linalg.norm(cable_vectors, axis=1)
     if np.any(lengths < _MIN_CABLE_LENGTH_M):
-        cable = int(np.argmin(lengths)) + 1
-        raise InputError(
-            f"pose ({position[0]:.4g}, {position[1]:.4g}, {position[2]:.4g}) m puts the "
-            f"attachment point of cable {cable} on its pulley"
-        )
+        raise InputError(_short_cable_message(position, int(np.argmin(lengths))))
     unit_vectors = cable_vectors / lengths[:, None]
     return CableState(
         position_m=position,
@@ -159,6 +164,111 @@ def inverse_kinematics(
         unit_vectors=unit_vectors,
         structure_matrix=structure_matrix(unit_vectors, lever_arms),
     )
+
+
+@dataclass(frozen=True)
+class CableStates:
+    """Inverse-kinematics results for m poses at once (the fields of :class:`CableState` with
+    a leading axis of length m): position (m, 3), rotation (m, 3, 3), lever arms, attachment
+    points, cable and unit vectors (m, n, 3), lengths (m, n), structure matrices (m, 6, n)."""
+
+    position_m: np.ndarray
+    rpy_rad: np.ndarray
+    rotation: np.ndarray
+    attachment_points_m: np.ndarray
+    lever_arms_m: np.ndarray
+    cable_vectors_m: np.ndarray
+    lengths_m: np.ndarray
+    unit_vectors: np.ndarray
+    structure_matrix: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.position_m.shape[0])
+
+    def __getitem__(self, k: int) -> CableState:
+        """The :class:`CableState` of pose k."""
+        return CableState(**{name: getattr(self, name)[k] for name in self.__dataclass_fields__})
+
+
+def _pose_array(values: ArrayLike, name: str) -> np.ndarray:
+    """A finite float (m, 3) array, or InputError naming the first bad pose."""
+    array = np.asarray(values, dtype=float)
+    if array.ndim != 2 or array.shape[1] != 3:
+        raise InputError(f"{name} must have shape (m, 3), got {array.shape}")
+    bad = ~np.all(np.isfinite(array), axis=1)
+    if np.any(bad):
+        raise InputError(f"{name} must be finite, got {array[int(np.argmax(bad))].tolist()}")
+    return array
+
+
+def short_cable(states: CableStates) -> tuple[int, int] | None:
+    """(pose index, cable index) of the first pose with a cable of (almost) zero length, or None."""
+    short = states.lengths_m < _MIN_CABLE_LENGTH_M
+    if not np.any(short):
+        return None
+    pose = int(np.argmax(np.any(short, axis=1)))
+    return pose, int(np.argmin(states.lengths_m[pose]))
+
+
+def _short_cable_message(position: np.ndarray, cable: int) -> str:
+    return (f"pose ({position[0]:.4g}, {position[1]:.4g}, {position[2]:.4g}) m puts the "
+            f"attachment point of cable {cable + 1} on its pulley")
+
+
+def inverse_kinematics_many(
+    positions_m: ArrayLike,
+    rpy_rad: ArrayLike,
+    geometry: CablarGeometry | None = None,
+    *,
+    check_lengths: bool = True,
+) -> CableStates:
+    """:func:`inverse_kinematics` for m poses at once, vectorised over the poses.
+
+    Parameters
+    ----------
+    positions_m, rpy_rad
+        Shape (m, 3): platform reference points (world frame, m) and orientations (rad).
+    geometry
+        Default :class:`CablarGeometry`.
+    check_lengths
+        Raise the InputError of :func:`inverse_kinematics` for the first pose with a cable of
+        zero length (else its unit vectors are not finite; see :func:`short_cable`).
+
+    Returns
+    -------
+    CableStates
+        ``states[k]`` agrees with ``inverse_kinematics(positions_m[k], rpy_rad[k])`` to
+        rounding (1e-15 relative).
+    """
+    geometry = CablarGeometry() if geometry is None else geometry
+    positions = _pose_array(positions_m, "platform positions")
+    angles = _pose_array(rpy_rad, "platform roll/pitch/yaw")
+    if positions.shape != angles.shape:
+        raise InputError(f"need as many orientations as positions, got {angles.shape} and {positions.shape}")
+    rotation = rotation_from_rpy(angles)  # (m, 3, 3)
+    # lever_arms[k, i, :] = R_k @ pP_i (the per-pose pP @ R.T)
+    lever_arms = np.einsum("ij,mkj->mik", geometry.platform_points_m, rotation)
+    attachment_points = positions[:, None, :] + lever_arms
+    cable_vectors = geometry.pulley_points_m - attachment_points
+    lengths = np.sqrt(np.einsum("mij,mij->mi", cable_vectors, cable_vectors))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        unit_vectors = cable_vectors / lengths[..., None]
+    states = CableStates(
+        position_m=positions,
+        rpy_rad=angles,
+        rotation=rotation,
+        attachment_points_m=attachment_points,
+        lever_arms_m=lever_arms,
+        cable_vectors_m=cable_vectors,
+        lengths_m=lengths,
+        unit_vectors=unit_vectors,
+        structure_matrix=structure_matrix(unit_vectors, lever_arms),
+    )
+    if check_lengths:
+        found = short_cable(states)
+        if found is not None:
+            raise InputError(_short_cable_message(positions[found[0]], found[1]))
+    return states
 
 
 def cable_lengths(

@@ -34,7 +34,15 @@ from numpy.typing import ArrayLike
 
 from cablerobots.errors import InputError
 from cablerobots.robot.geometry import CablarGeometry, rotation_from_rpy
-from cablerobots.robot.kinematics import CableState, inverse_kinematics
+from cablerobots.robot.kinematics import (
+    CableState,
+    CableStates,
+    _cross,
+    _short_cable_message,
+    inverse_kinematics,
+    inverse_kinematics_many,
+    short_cable,
+)
 
 #: Default tension floor, N: the minimum tension of the paper's sag experiment.
 DEFAULT_T_MIN_N = 6.0
@@ -111,6 +119,32 @@ def required_wrench(
     force = geometry.platform_mass_kg * (acc - geometry.gravity_m_s2)
     moment = inertia_world @ alpha + np.cross(omega, inertia_world @ omega)
     return np.concatenate([force, moment])
+
+
+def required_wrenches(
+    rpy_rad: ArrayLike,
+    geometry: CablarGeometry | None = None,
+    linear_acceleration_m_s2: ArrayLike | None = None,
+    angular_velocity_rad_s: ArrayLike | None = None,
+    angular_acceleration_rad_s2: ArrayLike | None = None,
+    rotation: np.ndarray | None = None,
+) -> np.ndarray:
+    """:func:`required_wrench` for m poses at once: rpy and the motion arrays of shape (m, 3)
+    (``None`` = zero), ``rotation`` optionally the (m, 3, 3) rotations of rpy; returns (m, 6)."""
+    geometry = CablarGeometry() if geometry is None else geometry
+    angles = np.asarray(rpy_rad, dtype=float)
+    rotation = rotation_from_rpy(angles) if rotation is None else rotation
+
+    def motion(values: ArrayLike | None) -> np.ndarray:
+        return np.zeros(angles.shape) if values is None else np.asarray(values, float)
+
+    acc, omega, alpha = (motion(v) for v in (linear_acceleration_m_s2, angular_velocity_rad_s,
+                                             angular_acceleration_rad_s2))
+    inertia_world = rotation @ geometry.platform_inertia_kg_m2 @ np.swapaxes(rotation, -1, -2)
+    force = geometry.platform_mass_kg * (acc - geometry.gravity_m_s2)
+    moment = (np.einsum("mij,mj->mi", inertia_world, alpha)
+              + _cross(omega, np.einsum("mij,mj->mi", inertia_world, omega)))
+    return np.concatenate([force, moment], axis=-1)
 
 
 def _reference_tensions(
@@ -307,4 +341,94 @@ def solve_tensions(
         )
     return TensionSolution(
         tensions_n=tensions, required_wrench=wrench, residual=residual, cable_state=state
+    )
+
+
+@dataclass(frozen=True)
+class TensionSolutions:
+    """Tensions for m poses (:func:`solve_tensions_many`).
+
+    Attributes
+    ----------
+    tensions_n
+        T, shape (m, n), N.
+    required_wrenches
+        Shape (m, 6), [N; N·m], world frame.
+    residuals
+        max |A·T - w| of each pose, shape (m,).
+    cable_states
+        The inverse kinematics of the poses (:class:`CableStates`).
+    """
+
+    tensions_n: np.ndarray
+    required_wrenches: np.ndarray
+    residuals: np.ndarray
+    cable_states: CableStates
+
+
+def solve_tensions_many(
+    positions_m: ArrayLike,
+    rpy_rad: ArrayLike,
+    geometry: CablarGeometry | None = None,
+    *,
+    linear_acceleration_m_s2: ArrayLike | None = None,
+    angular_velocity_rad_s: ArrayLike | None = None,
+    angular_acceleration_rad_s2: ArrayLike | None = None,
+    t_min_n: float = DEFAULT_T_MIN_N,
+    t_max_n: float = DEFAULT_T_MAX_N,
+    t_ref: str | float | ArrayLike = "floor",
+) -> TensionSolutions:
+    """:func:`solve_tensions` for m poses: the inverse kinematics, structure matrices and
+    required wrenches vectorised over the poses, then one QP per pose (:func:`_solve_qp`, with
+    its retry) for each distinct pose and motion. Arguments as for :func:`solve_tensions` with
+    a leading axis of length m.
+
+    Raises the InputError :func:`solve_tensions` would raise for the first pose that fails, in
+    the same order (an unreachable pose before a later pose with a cable on its pulley).
+    """
+    geometry = CablarGeometry() if geometry is None else geometry
+    states = inverse_kinematics_many(positions_m, rpy_rad, geometry, check_lengths=False)
+    wrenches = required_wrenches(
+        states.rpy_rad,
+        geometry,
+        linear_acceleration_m_s2,
+        angular_velocity_rad_s,
+        angular_acceleration_rad_s2,
+        rotation=states.rotation,
+    )
+    _check_bounds(t_min_n, t_max_n)
+    reference = _reference_tensions(t_ref, t_min_n, t_max_n, geometry.n_cables)
+    short = short_cable(states)
+    count = len(states) if short is None else short[0]
+    matrices = states.structure_matrix
+    # Poses repeat (a trajectory dwells): one QP per distinct (A, w), visited in the order of
+    # first appearance so that the first failing sample is the one reported.
+    keys = np.concatenate([matrices[:count].reshape(count, -1), wrenches[:count]], axis=1)
+    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    distinct = np.empty((first.size, geometry.n_cables))
+    distinct_residuals = np.empty(first.size)
+    for j in np.argsort(first, kind="stable"):
+        k = first[j]
+        a, wrench = matrices[k], wrenches[k]
+        try:
+            distinct[j] = _solve_qp(a, wrench, t_min_n, t_max_n, reference)
+        except _Infeasible:
+            pose = _pose_text(states.position_m[k], states.rpy_rad[k])
+            raise InputError(
+                f"{pose} is unreachable (outside the wrench-feasible workspace): no tensions in "
+                f"[{t_min_n:g}, {t_max_n:g}] N balance the platform; "
+                f"{_limiting_cable(a, wrench, t_min_n, t_max_n, reference)}"
+            ) from None
+        distinct_residuals[j] = residual = _residual(a, distinct[j], wrench)
+        if residual > _RESIDUAL_RTOL * (1.0 + np.max(np.abs(wrench))):
+            raise InputError(
+                f"{_pose_text(states.position_m[k], states.rpy_rad[k])}: tension solution misses "
+                f"equilibrium by {residual:.3g} N (ill-conditioned structure matrix)"
+            )
+    inverse = inverse.reshape(-1)
+    tensions, residuals = distinct[inverse], distinct_residuals[inverse]
+    if short is not None:
+        raise InputError(_short_cable_message(states.position_m[short[0]], short[1]))
+    return TensionSolutions(
+        tensions_n=tensions, required_wrenches=wrenches, residuals=residuals, cable_states=states
     )

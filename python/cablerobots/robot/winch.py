@@ -48,7 +48,7 @@ from cablerobots.robot.geometry import (
     angular_acceleration_from_rpy_rates,
     angular_velocity_from_rpy_rates,
 )
-from cablerobots.robot.tension import DEFAULT_T_MAX_N, DEFAULT_T_MIN_N, solve_tensions
+from cablerobots.robot.tension import DEFAULT_T_MAX_N, DEFAULT_T_MIN_N, solve_tensions_many
 from cablerobots.robot.trajectory import Trajectory
 
 StiffnessRule = Literal["paper", "series"]
@@ -233,22 +233,18 @@ def feedforward_commands(
     alpha = angular_acceleration_from_rpy_rates(
         samples.rpy_rad, samples.rpy_rate_rad_s, samples.rpy_acc_rad_s2
     )
-    lengths = np.empty((times.size, geometry.n_cables))
-    tensions = np.empty_like(lengths)
-    for k in range(times.size):
-        solution = solve_tensions(
-            samples.position_m[k],
-            samples.rpy_rad[k],
-            geometry,
-            linear_acceleration_m_s2=samples.acceleration_m_s2[k] if include_inertia else None,
-            angular_velocity_rad_s=omega[k] if include_inertia else None,
-            angular_acceleration_rad_s2=alpha[k] if include_inertia else None,
-            t_min_n=t_min_n,
-            t_max_n=t_max_n,
-            t_ref=t_ref,
-        )
-        lengths[k] = solution.cable_state.lengths_m
-        tensions[k] = solution.tensions_n
+    solutions = solve_tensions_many(
+        samples.position_m,
+        samples.rpy_rad,
+        geometry,
+        linear_acceleration_m_s2=samples.acceleration_m_s2 if include_inertia else None,
+        angular_velocity_rad_s=omega if include_inertia else None,
+        angular_acceleration_rad_s2=alpha if include_inertia else None,
+        t_min_n=t_min_n,
+        t_max_n=t_max_n,
+        t_ref=t_ref,
+    )
+    lengths, tensions = solutions.cable_states.lengths_m, solutions.tensions_n
     return WinchCommands(
         time_s=times,
         geometric_lengths_m=lengths,
