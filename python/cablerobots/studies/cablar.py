@@ -163,7 +163,7 @@ def run_cosim(fmu: Path, trajectory: Trajectory, commands, progress: bool = True
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
 
-    from ..robot.kinematics import inverse_kinematics
+    from ..robot.kinematics import inverse_kinematics_many
 
     controller = controller or PoseController()
     geometry = CablarGeometry()
@@ -183,6 +183,8 @@ def run_cosim(fmu: Path, trajectory: Trajectory, commands, progress: bool = True
     record_every = max(1, int(round(OUTPUT_INTERVAL_S / step_s)))
     times = np.arange(n_steps + 1) * step_s
     desired = trajectory.sample(times)
+    # the structure matrices of the desired poses, all at once (per step it cost ~0.3 ms)
+    structure_matrices = inverse_kinematics_many(desired.position_m, desired.rpy_rad, geometry).structure_matrix
     feedforward = np.column_stack([np.interp(times, commands.time_s, commands.commanded_lengths_m[:, i])
                                    for i in range(N_CABLES)])
     rows = []
@@ -201,10 +203,9 @@ def run_cosim(fmu: Path, trajectory: Trajectory, commands, progress: bool = True
             pose = np.array(slave.getReal(pose_refs))
             pose[3:] = np.radians(pose[3:])
             target = np.concatenate([desired.position_m[k], desired.rpy_rad[k]])
-            state = inverse_kinematics(desired.position_m[k], desired.rpy_rad[k], geometry)
             rate_error = np.concatenate([desired.velocity_m_s[k] - np.array(slave.getReal(velocity_refs)),
                                          np.zeros(3)])
-            command = feedforward[k + 1] + controller.correction(state.structure_matrix, target - pose, rate_error,
+            command = feedforward[k + 1] + controller.correction(structure_matrices[k], target - pose, rate_error,
                                                                  step_s)
             slave.setReal(in_refs, list(command))
             slave.setReal(rate_refs, list((command - previous) / step_s))  # the winch speed over this step
