@@ -67,3 +67,20 @@ def test_sparsity_pattern_is_local():
     pattern = model.sparsity()
     assert pattern.shape == (model.n_states, model.n_states)
     assert pattern.nnz < 0.3 * model.n_states ** 2
+
+
+@pytest.mark.parametrize("offset_m", [0.0, 1e-3])
+def test_sparsity_pattern_holds_every_nonzero_of_the_jacobian(offset_m):
+    """Dense finite differences at the start and 1 mm off it (where many stiff segments go slack,
+    and a pattern found by probing misses the platform couplings)."""
+    model = ref.CablarReference(ref.CablarParameters(n_elm=3), np.array([0.4, -0.5, 1.36]), np.zeros(3), None)
+    stretch = 30.0 / (model.ea / 16)  # 30 N on every cable (paper rule, nElm = 3): all segments taut at the start
+    model.inputs = lambda t: (model.l0 / (1 + stretch), np.zeros(8))
+    pattern = model.sparsity().toarray()
+    y = model.y0 + offset_m * np.random.default_rng(3).standard_normal(model.n_states)
+    f0 = model.rhs(0.0, y)
+    for j in range(model.n_states):
+        yj = y.copy()
+        yj[j] += 1e-7 * (1 + abs(y[j]))
+        changed = model.rhs(0.0, yj) != f0
+        assert not np.any(changed & ~pattern[:, j]), f"column {j}: rows {np.nonzero(changed & ~pattern[:, j])[0]}"

@@ -177,17 +177,42 @@ class CablarReference:
         return {"r": r.copy(), "rpy": _rpy_deg(rot), "T": tension[:, -1].copy()}
 
     def sparsity(self) -> csr_matrix:
-        """Structural pattern of df/dy: the union of the nonzeros found by perturbing every
-        state at two generic points (the equations have no exact cancellations)."""
-        rng = np.random.default_rng(0)
+        """Structural pattern of df/dy, from the connectivity of the equations.
+
+        Node j of a cable is the pulley (j = 0, no state), mass j (1 <= j <= nElm) or the
+        platform attachment (j = nElm + 1: r, v, q, w). A mass's acceleration depends on the
+        nodes j-1 .. j+1 through the two axial springs and on j-2 .. j+2 through the bending
+        springs at its neighbours; the platform's force and moment on the last mass of every
+        cable and on its own states. (The pattern used to be found by perturbing the states at
+        random points 1 mm off the start; there many stiff segments are slack, their entries
+        vanish, and the finite-difference Jacobian missed entries of up to 2e6 at the
+        platform: BDF then needed ~10^4 steps per 5 ms.)
+        """
+        n, cables = self.p.n_elm, self.n_cables
+        m = cables * n * 3
+        platform = np.arange(2 * m, 2 * m + 13)  # r, v, q, w
+        vel, q, w = platform[3:6], platform[6:10], platform[10:13]
         pattern = np.zeros((self.n_states, self.n_states), dtype=bool)
-        for _ in range(2):
-            y = self.y0 + 1e-3 * rng.standard_normal(self.n_states)
-            f0 = self.rhs(0.0, y)
-            for j in range(self.n_states):
-                yj = y.copy()
-                yj[j] += 1e-6 * (1 + abs(y[j]))
-                pattern[:, j] |= self.rhs(0.0, yj) != f0
+
+        def node_states(c: int, j: int) -> np.ndarray:
+            if j <= 0:
+                return np.empty(0, dtype=int)
+            if j > n:
+                return platform
+            first = (c * n + j - 1) * 3
+            return np.concatenate([np.arange(first, first + 3), m + np.arange(first, first + 3)])
+
+        reach = 2 if n >= 2 else 1
+        for c in range(cables):
+            for k in range(n):  # mass k is node k + 1
+                first = (c * n + k) * 3
+                pattern[np.arange(first, first + 3), m + np.arange(first, first + 3)] = True  # dx/dt = v
+                columns = np.concatenate([node_states(c, j) for j in range(k + 1 - reach, k + 2 + reach)])
+                pattern[np.ix_(m + np.arange(first, first + 3), columns)] = True
+            last = np.concatenate([node_states(c, n), platform])
+            pattern[np.ix_(np.concatenate([vel, w]), last)] = True
+        pattern[platform[:3], vel] = True  # dr/dt = v
+        pattern[np.ix_(q, np.concatenate([q, w]))] = True
         return csr_matrix(pattern)
 
 
