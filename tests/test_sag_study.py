@@ -93,3 +93,34 @@ def test_sag_rejects_a_bad_length():
     fmu = sag.sag_fmu(fmu_dir=fmu_dir())
     with pytest.raises(sag.InputError, match="positive"):
         sag.simulate_sag(fmu, float("nan"), sag.default_parameters(fmu))
+
+
+def test_swing_time_constant_sets_the_settling_limit():
+    """The masses' swing decays through the drag on each mass, tau = 2·mElm/dDrag: a single
+    67 g mass at L = 5 m rings for 6.7 s time constants, more than 80 s can settle to 1e-7 m."""
+    parameters = {"nElm": 1, "mSpec": 0.013466, "dDrag": 0.02}
+    assert sag.swing_time_constant_s(5.0, parameters) == pytest.approx(6.733)
+    assert sag.settle_time_limit_s(5.0, parameters) == pytest.approx(sag.SETTLE_TIME_CONSTANTS * 6.733)
+    assert sag.settle_time_limit_s(5.0, {**parameters, "nElm": 5}) == sag.MAX_STOP_TIME_S
+    assert sag.settle_time_limit_s(1.9, {"nElm": 1, "mSpec": 0.013466}) == sag.MAX_STOP_TIME_S  # no drag given
+
+
+def test_a_single_element_at_5_m_settles_to_the_lumped_sag():
+    """nElm = 1 at L = 5 m used to stop at 80 s, still moving by ~0.01 mm. It rests after ~100 s,
+    at the sag of one mass carrying the whole cable's weight (a point load at mid-span:
+    m·g·L/(4·T) = 0.137 m, a little less with the bending spring at the clamp)."""
+    fmu = sag.sag_fmu(1, fmu_dir())
+    parameters = sag.default_parameters(fmu)
+    settled = sag.settle_sag(fmu, 5.0, parameters)
+    assert settled.stop_time_s > sag.MAX_STOP_TIME_S
+    point_load = parameters["mSpec"] * 5.0 * 9.81 * 5.0 / (4 * parameters["T"])
+    assert 0.9 * point_load < settled.sag_m < point_load
+    # and the decay is the drag's: the swing halves every tau·ln 2 (within the slider's share of the modal mass)
+    from cablerobots.fmu import simulate
+
+    result = simulate(fmu, "cs", stop_time=40.0, start_values={"L": 5.0}, outputs=["sag"], output_interval=0.01,
+                      relative_tolerance=1e-8)
+    t, s = result["time"].to_numpy(), result["sag"].to_numpy()
+    early, late = np.ptp(s[(t >= 10) & (t < 11)]), np.ptp(s[(t >= 30) & (t < 31)])
+    tau = sag.swing_time_constant_s(5.0, parameters)
+    assert 20.0 / np.log(early / late) == pytest.approx(tau, rel=0.15)

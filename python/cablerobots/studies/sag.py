@@ -31,6 +31,24 @@ FIT_PARAMETERS = ("cRot", "mSpec")
 FIT_BOUNDS = {"cRot": (1e-3, 200.0), "mSpec": (1e-3, 0.05)}
 SETTLE_TOL_M = 1e-7  # the sag may change by at most this over the last second
 MAX_STOP_TIME_S = 80.0
+# The slowest motion at rest is the cable masses swinging across the chord. The axial dampers
+# act along the springs, nearly perpendicular to that swing, and dRot is small, so it decays
+# through the drag on each mass alone: amplitude ~ exp(-t/tau), tau = 2·mElm/dDrag with
+# mElm = mSpec·L/nElm. The drag is per mass, not per kg, so tau grows as the masses get
+# heavier: 1.35 s for nElm = 5 at L = 5 m, but 6.7 s for nElm = 1 (one 67 g mass), which needs
+# ~15 tau ~ 100 s to go from a 0.13 m start to the 1e-7 m criterion. The time limit is
+# therefore SETTLE_TIME_CONSTANTS·tau where that exceeds MAX_STOP_TIME_S.
+SETTLE_TIME_CONSTANTS = 25.0
+
+
+@dataclass(frozen=True)
+class SettledSag:
+    """The sag at rest and what it took to get there."""
+
+    sag_m: float
+    stop_time_s: float  # the horizon of the run that settled
+    simulated_s: float  # all runs together (the horizon doubles until it settles)
+    time_limit_s: float  # the longest horizon that would have been tried
 
 
 @dataclass
@@ -66,29 +84,58 @@ def default_parameters(fmu: Path) -> dict[str, float]:
     return {n: found[n].start for n in names if n in found and found[n].start is not None}
 
 
-def simulate_sag(fmu: Path, length_m: float, parameters: dict[str, float], mode: str = "cs") -> float:
-    """Sag (m) of the mid-span mass at rest for one cable length."""
+def swing_time_constant_s(length_m: float, parameters: dict[str, float]) -> float | None:
+    """tau = 2·mElm/dDrag (s), the decay time of the masses' swing at rest (see
+    SETTLE_TIME_CONSTANTS); None without drag or without the parameters."""
+    try:
+        nelm, m_spec, drag = (float(parameters[k]) for k in ("nElm", "mSpec", "dDrag"))
+    except KeyError:
+        return None
+    if not (drag > 0 and nelm >= 1 and m_spec > 0):
+        return None
+    return 2.0 * m_spec * float(length_m) / nelm / drag
+
+
+def settle_time_limit_s(length_m: float, parameters: dict[str, float]) -> float:
+    """The longest horizon :func:`settle_sag` tries: MAX_STOP_TIME_S, or SETTLE_TIME_CONSTANTS
+    swing time constants where the swing decays more slowly than that allows."""
+    tau = swing_time_constant_s(length_m, parameters)
+    return MAX_STOP_TIME_S if tau is None else max(MAX_STOP_TIME_S, SETTLE_TIME_CONSTANTS * tau)
+
+
+def settle_sag(fmu: Path, length_m: float, parameters: dict[str, float], mode: str = "cs") -> SettledSag:
+    """Run the sag test from the straight start until the sag moves by at most SETTLE_TOL_M over
+    the last second: 10 s, then twice as long each time, up to :func:`settle_time_limit_s`."""
     from ..fmu import simulate
 
     if not np.isfinite(length_m) or length_m <= 0:
         raise InputError(f"cable length must be positive, got {length_m}")
     start = {k: v for k, v in parameters.items() if k in FIT_PARAMETERS or k == "T"}
     start["L"] = float(length_m)
-    stop = 10.0
+    limit = settle_time_limit_s(length_m, parameters)
+    stop, simulated = 10.0, 0.0
     while True:
         result = simulate(fmu, mode, stop_time=stop, start_values=start, outputs=["sag"],
                           output_interval=0.05, relative_tolerance=1e-8)
+        simulated += stop
         t, sag = result["time"].to_numpy(), result["sag"].to_numpy()
         if not np.all(np.isfinite(sag)):
             raise SimulationError(f"sag test at L = {length_m} m gave NaN")
         last_second = sag[t >= t[-1] - 1.0]
         if np.ptp(last_second) <= SETTLE_TOL_M:
-            return float(sag[-1])
-        if stop >= MAX_STOP_TIME_S:
+            return SettledSag(float(sag[-1]), stop, simulated, limit)
+        if stop >= limit:
+            tau = swing_time_constant_s(length_m, parameters)
             raise SimulationError(
                 f"sag test at L = {length_m} m did not settle within {stop:g} s "
-                f"(still moving by {np.ptp(last_second) * 1e3:.2g} mm over the last second)")
-        stop *= 2
+                f"(still moving by {np.ptp(last_second) * 1e3:.2g} mm over the last second"
+                + (f"; swing time constant 2·mElm/dDrag = {tau:.3g} s)" if tau else ")"))
+        stop = min(2 * stop, limit)
+
+
+def simulate_sag(fmu: Path, length_m: float, parameters: dict[str, float], mode: str = "cs") -> float:
+    """Sag (m) of the mid-span mass at rest for one cable length (:func:`settle_sag`)."""
+    return settle_sag(fmu, length_m, parameters, mode).sag_m
 
 
 def sag_curve(fmu: Path, lengths_m: np.ndarray, parameters: dict[str, float], mode: str = "cs",
