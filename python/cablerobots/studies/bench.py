@@ -7,6 +7,12 @@ CABLAR in CS, ME and the 1 kHz closed loop, the build time by stage, the speed-u
 numpy/scipy model of :mod:`cablerobots.robot.cablar_reference`, the cost against nElm, the
 model's floating-point work and the CS solver's counters). ``--quick`` shortens the horizons
 and the nElm sweep so that the whole run stays under two minutes once the FMUs exist.
+
+bench.csv and bench.json are rewritten (atomically) after every finished case, so a run that
+is stopped or whose case fails keeps the cases done so far; bench.json says ``"complete":
+false`` (with the cases still pending and any that failed) until the last case is in, and
+bench.png is drawn at the end. A failed case does not stop the others; the run then ends
+with an error naming it.
 """
 
 from __future__ import annotations
@@ -42,14 +48,17 @@ CASES = {
     "cosim_1khz": ("CABLAR closed loop", "CABLAR 1 kHz closed loop through FMU2Slave"),
     "scipy_reference": ("CABLAR Table 4", "numpy CABLAR model, scipy BDF (sparse), against the FMU in CS"),
 }
+# scipy_horizon_s: the numpy/scipy model needs ~10 CPU s per simulated 0.5 s of Table 4 (BDF,
+# steps of ~0.1-0.3 ms on the stiff cable modes), so the full bench compares the first 2 s.
 SETTINGS = {
-    "full": {"cs_horizon_s": 70.0, "me_horizon_s": 10.0, "scipy_horizon_s": 10.0,
+    "full": {"cs_horizon_s": 70.0, "me_horizon_s": 10.0, "scipy_horizon_s": 2.0,
              "nelm": [1, 2, 5, 10, 20, 50], "sag_accuracy": True},
     "quick": {"cs_horizon_s": 5.0, "me_horizon_s": 0.5, "scipy_horizon_s": 0.5,
               "nelm": [2, 5, 10], "sag_accuracy": False},
 }
 QUICK_CASES = ["export_sag", "cablar_cs", "cablar_me", "cosim_1khz", "scipy_reference"]
-SAG_LENGTH_M = 5.0  # the SagTest cable of the nElm sweep (a Table 6 length)
+SAG_LENGTH_M = 5.0  # the SagTest cable of the nElm sweep
+SAG_HORIZON_S = 10.0  # the timed run of the nElm sweep (the settled sag is found separately)
 
 
 def _cablar_inputs(fmu: Path, rule: str):
@@ -94,39 +103,47 @@ def _case(name: str, fmu_dir: Path, work: Path, options: dict | None = None) -> 
     stats = Path(tempfile.mkdtemp(prefix="cablerobots-bench-")) / "solver.jsonl"
     os.environ["CABLEROBOTS_SOLVER_STATS"] = str(stats)
     extra: dict = {}
-    started = time.perf_counter()
+    started, cpu = time.perf_counter(), _cpu_s()
     if name.startswith("export_"):
         model = "CableRobots.Examples.SagTest" if name == "export_sag" else "CableRobots.Robots.CABLAR"
         os.environ["CABLEROBOTS_OBJECT_CACHE"] = str(stats.parent / "objects")  # cold: every object compiled
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), _cpu_s()
         report = export_fmu_report(library, model, work, backend="builtin")
         extra = {f"stage_{k.split(' ')[0]}_s": v for k, v in report.timings.items()}
         extra.update(c_bytes=report.c_bytes, model=model)
     elif name.startswith(("sag_", "hold_")) and not name.startswith("sag_nelm_"):
         model = "CableRobots.Examples.SagTest" if name.startswith("sag") else "CableRobots.Examples.CABLARHold"
         fmu = ensure_fmu(library, model, fmu_dir)
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), _cpu_s()
         simulate(fmu, name.split("_")[1], relative_tolerance=1e-6)
     elif name.startswith("sag_nelm_"):
-        from .sag import default_parameters, sag_curve, sag_fmu, simulate_sag
+        from .sag import default_parameters, sag_curve, sag_fmu, settle_sag
 
         nelm = int(name.rsplit("_", 1)[1])
         fmu = sag_fmu(nelm, fmu_dir)
         parameters = default_parameters(fmu)
-        started = time.perf_counter()
-        sag = simulate_sag(fmu, SAG_LENGTH_M, parameters)
-        extra.update(nelm=nelm, simulated_s=10.0, sag_mm=sag * 1e3, **_model_info(fmu))
+        start = {k: parameters[k] for k in ("cRot", "mSpec", "T")} | {"L": SAG_LENGTH_M}
+        # timed: a fixed horizon (the cost per simulated second against nElm), as simulate_sag runs it
+        started, cpu = time.perf_counter(), _cpu_s()
+        simulate(fmu, "cs", stop_time=SAG_HORIZON_S, start_values=start, outputs=["sag"],
+                 output_interval=0.05, relative_tolerance=1e-8)
+        wall, cpu = time.perf_counter() - started, _cpu_s() - cpu
+        # not timed with it: the settled sag (the horizon doubles until the sag is at rest)
+        t0 = time.perf_counter()
+        settled = settle_sag(fmu, SAG_LENGTH_M, parameters)
+        extra.update(nelm=nelm, simulated_s=SAG_HORIZON_S, sag_mm=settled.sag_m * 1e3,
+                     settle_stop_time_s=settled.stop_time_s, settle_simulated_s=settled.simulated_s,
+                     settle_wall_s=time.perf_counter() - t0, **_model_info(fmu))
         if options.get("sag_accuracy"):
             from ..tables import sag_table
 
-            wall = time.perf_counter() - started
             table = sag_table()
             t0 = time.perf_counter()
             curve = sag_curve(fmu, table["length_m"].to_numpy(), parameters)
             error = curve - table["experiment_mm"].to_numpy()
             extra.update(sag_table6_rms_error_mm=float(np.sqrt(np.mean(error ** 2))),
                          sag_table6_wall_s=time.perf_counter() - t0)
-            return {"wall_s": wall, "peak_rss_mb": _rss_mb(), **extra}
+        return {"wall_s": wall, "cpu_s": cpu, "peak_rss_mb": _rss_mb(), **extra}
     elif name in ("cablar_cs", "cablar_cs_series", "cablar_me"):
         from .cablar import run_open_loop
 
@@ -135,7 +152,7 @@ def _case(name: str, fmu_dir: Path, work: Path, options: dict | None = None) -> 
         horizon = options["me_horizon_s" if mode == "me" else "cs_horizon_s"]
         fmu = cablar_fmu(rule=rule, fmu_dir=fmu_dir)
         trajectory, commands = _cablar_inputs(fmu, rule)
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), _cpu_s()
         run_open_loop(fmu, trajectory, commands, mode, progress=False, stop_time=horizon)
         extra.update(simulated_s=horizon, **_solver_counters(stats))
         if name == "cablar_cs":
@@ -149,20 +166,32 @@ def _case(name: str, fmu_dir: Path, work: Path, options: dict | None = None) -> 
                                 dwell_s=0.25)
         t = np.linspace(0, trajectory.total_duration_s, 101)
         commands = feedforward(fmu, trajectory, t, 5, "paper")
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), _cpu_s()
         run_cosim(fmu, trajectory, commands, progress=False)
         extra["simulated_s"] = trajectory.total_duration_s
     elif name == "scipy_reference":
         extra = _scipy_reference(cablar_fmu(fmu_dir=fmu_dir), options["scipy_horizon_s"])
-        return {"wall_s": extra.pop("scipy_wall_s"), "peak_rss_mb": _rss_mb(), **extra}
+        return {"wall_s": extra.pop("scipy_wall_s"), "cpu_s": extra.pop("scipy_cpu_s"), "peak_rss_mb": _rss_mb(),
+                **extra}
     else:
         raise ValueError(name)
-    wall = time.perf_counter() - started
-    return {"wall_s": wall, "peak_rss_mb": _rss_mb(), **extra}
+    wall, cpu = time.perf_counter() - started, _cpu_s() - cpu
+    return {"wall_s": wall, "cpu_s": cpu, "peak_rss_mb": _rss_mb(), **extra}
+
+
+def _cpu_s() -> float:
+    """CPU time of this process and its finished children (the compiler of an export), s."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
 def _rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+# the cross-check of the scipy model against the FMU: platform position (mm), orientation (deg),
+# tensions (N), largest differences over the horizon
+SCIPY_AGREEMENT = {"position_mm": 0.01, "orientation_deg": 0.001, "tension_n": 0.01}
 
 
 def _scipy_reference(fmu: Path, horizon: float) -> dict:
@@ -171,22 +200,26 @@ def _scipy_reference(fmu: Path, horizon: float) -> dict:
     from .cablar import _start_values, run_open_loop
 
     trajectory, commands = _cablar_inputs(fmu, "paper")
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), _cpu_s()
     result = run_open_loop(fmu, trajectory, commands, "cs", progress=False, stop_time=horizon)
-    fmu_wall = time.perf_counter() - t0
+    fmu_wall, fmu_cpu = time.perf_counter() - t0, _cpu_s() - c0
     start = _start_values(trajectory)
     rates = np.gradient(commands.commanded_lengths_m, commands.time_s, axis=0)
     model = ref.CablarReference(
         ref.CablarParameters(), np.array([start[f"rB_0[{i}]"] for i in (1, 2, 3)]),
         np.array([start[f"rpy_0[{i}]"] for i in (1, 2, 3)]),
         ref.piecewise_linear_inputs(commands.time_s, commands.commanded_lengths_m, rates))
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), _cpu_s()
     outputs, solution = ref.simulate(model, result["time"].to_numpy(), rtol=1e-6, atol=1e-9)
-    scipy_wall = time.perf_counter() - t0
+    scipy_wall, scipy_cpu = time.perf_counter() - t0, _cpu_s() - c0
     deviation = ref.deviation(outputs, result)
-    return {"scipy_wall_s": scipy_wall, "fmu_cs_wall_s": fmu_wall, "simulated_s": horizon,
-            "scipy_rhs_evaluations": int(solution.nfev), "speedup_vs_scipy": scipy_wall / fmu_wall,
-            **{f"deviation_{k}": v for k, v in deviation.items()}}
+    agrees = all(deviation[k] <= v for k, v in SCIPY_AGREEMENT.items())
+    return {"scipy_wall_s": scipy_wall, "scipy_cpu_s": scipy_cpu, "fmu_cs_wall_s": fmu_wall,
+            "fmu_cs_cpu_s": fmu_cpu, "simulated_s": horizon,
+            "scipy_rhs_evaluations": int(solution.nfev), "scipy_jacobians": int(solution.njev),
+            "scipy_lu_factorisations": int(solution.nlu), "speedup_vs_scipy": scipy_wall / fmu_wall,
+            "speedup_vs_scipy_cpu": scipy_cpu / fmu_cpu if fmu_cpu > 0 else None,
+            **{f"deviation_{k}": v for k, v in deviation.items()}, "agrees_with_fmu": agrees}
 
 
 def _in_subprocess(name: str, fmu_dir: Path, work: Path, options: dict) -> dict:
@@ -196,8 +229,12 @@ def _in_subprocess(name: str, fmu_dir: Path, work: Path, options: dict) -> dict:
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     if done.returncode != 0:
         lines = [ln for ln in done.stderr.strip().splitlines() if ln.strip()]
-        raise RuntimeError(f"benchmark {name} failed: {lines[-1] if lines else 'no output'}")
+        raise CaseFailed(f"benchmark {name} failed: {lines[-1] if lines else 'no output'}")
     return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+class CaseFailed(RuntimeError):
+    """A benchmark case's process failed (its last line of stderr is the message)."""
 
 
 def _describe(name: str) -> tuple[str, str]:
@@ -206,13 +243,15 @@ def _describe(name: str) -> tuple[str, str]:
     return CASES[name]
 
 
-def _scaling_exponent(table: pd.DataFrame) -> float | None:
-    """Slope of log(wall time per simulated second) against log(nElm) over the sag sweep."""
+def _scaling_exponent(table: pd.DataFrame, column: str = "median_wall_s") -> float | None:
+    """Slope of log(time per simulated second) against log(nElm) over the sag sweep."""
+    if "case" not in table or column not in table:
+        return None
     rows = table[table["case"].str.startswith("sag_nelm_")]
-    if len(rows) < 2:
+    if len(rows) < 2 or rows[column].isna().any():
         return None
     return float(np.polyfit(np.log(rows["nelm"].astype(float)),
-                            np.log(rows["median_wall_s"] / rows["simulated_s"]), 1)[0])
+                            np.log(rows[column] / rows["simulated_s"]), 1)[0])
 
 
 def summary(table: pd.DataFrame, quick: bool) -> dict:
@@ -239,7 +278,11 @@ def summary(table: pd.DataFrame, quick: bool) -> dict:
         "real_time_factor_cosim_1khz": rtf("cosim_1khz"),
         "build_time_s": build,
         "speedup_vs_scipy": None if scipy_row is None else float(scipy_row["speedup_vs_scipy"]),
+        "scipy_cross_check": None if scipy_row is None or "agrees_with_fmu" not in scipy_row else {
+            "agrees": bool(scipy_row["agrees_with_fmu"]), "limits": SCIPY_AGREEMENT,
+            **{k: scipy_row.get(f"deviation_{k}") for k in SCIPY_AGREEMENT}},
         "scaling_exponent": _scaling_exponent(table),
+        "scaling_exponent_cpu": _scaling_exponent(table, "median_cpu_s"),
         "flops_per_rhs": None if flops is None or pd.isna(flops) else int(flops),
         "solver_steps": _int_or_none(cs.get("steps")),
         "jacobians": _int_or_none(cs.get("jacobians")),
@@ -256,10 +299,39 @@ def _int_or_none(value) -> int | None:
     return None if value is None or pd.isna(value) else int(value)
 
 
+def _table(rows: list[dict]) -> pd.DataFrame:
+    """The bench table of the finished cases, with the ratios within each group."""
+    table = pd.DataFrame(rows)
+    if table.empty:
+        return table
+    fastest = table.groupby("group")["median_wall_s"].transform("min")
+    table["ratio_to_fastest_in_group"] = table["median_wall_s"] / fastest
+    if "simulated_s" in table:
+        table["real_time_factor"] = table["simulated_s"] / table["median_wall_s"]
+    return table
+
+
+def _write(out: Path, table: pd.DataFrame, quick: bool, planned: list[str], failed: dict[str, str]) -> dict:
+    """bench.csv and bench.json of the cases finished so far (each written atomically)."""
+    from ..output import write_csv, write_json
+
+    done = [] if table.empty else list(table["case"])
+    pending = [c for c in planned if c not in done and c not in failed]
+    headline = summary(table, quick)
+    write_csv(table, out / "bench.csv")
+    write_json({**headline, "complete": not pending and not failed, "cases_planned": planned,
+                "cases_pending": pending, "cases_failed": failed, "cases": table.to_dict("records")},
+               out / "bench.json")
+    return headline
+
+
 def run(out: Path | str = "results/bench", fmu_dir: Path | str | None = None, repeat: int = 3,
         cases: list[str] | None = None, quick: bool = False) -> tuple[pd.DataFrame, dict]:
-    from ..errors import InputError
-    from ..output import prepare_output_dir, save_figure, write_csv, write_json
+    """Run the cases one after the other; bench.csv and bench.json are rewritten after each
+    (``complete`` false until the last), bench.png at the end. A case that fails is recorded
+    in ``cases_failed`` and the others still run; the run then raises SimulationError."""
+    from ..errors import InputError, SimulationError
+    from ..output import prepare_output_dir, save_figure
 
     if repeat < 1:
         raise InputError(f"--repeat must be at least 1, got {repeat}")
@@ -271,29 +343,40 @@ def run(out: Path | str = "results/bench", fmu_dir: Path | str | None = None, re
         if not quick:
             names.remove("export_sag")
         cases = names + [f"sag_nelm_{n}" for n in options["nelm"]]
-    rows = []
-    for name in cases:
+    planned = list(cases)
+    rows: list[dict] = []
+    failed: dict[str, str] = {}
+    table = _table(rows)
+    _write(out, table, quick, planned, failed)  # an empty, incomplete bench.json from the start
+    for name in planned:
         group, description = _describe(name)
         times = 1 if name.startswith("export_") or name == "scipy_reference" else repeat
         measured = []
-        for k in range(times):
-            print(f"{name} ({k + 1}/{times})", file=sys.stderr, flush=True)
-            measured.append(_in_subprocess(name, fmu_dir, work, options))
+        try:
+            for k in range(times):
+                print(f"{name} ({k + 1}/{times})", file=sys.stderr, flush=True)
+                measured.append(_in_subprocess(name, fmu_dir, work, options))
+        except CaseFailed as err:
+            print(str(err), file=sys.stderr, flush=True)
+            failed[name] = str(err)
+            _write(out, table, quick, planned, failed)
+            continue
         walls = [m["wall_s"] for m in measured]
         row = {"case": name, "group": group, "description": description, "repeats": times,
                "median_wall_s": statistics.median(walls), "min_wall_s": min(walls),
                "peak_rss_mb": max(m["peak_rss_mb"] for m in measured)}
-        row.update({k: v for k, v in measured[-1].items() if k not in ("wall_s", "peak_rss_mb")})
+        if all("cpu_s" in m for m in measured):
+            row["median_cpu_s"] = statistics.median(m["cpu_s"] for m in measured)
+        row.update({k: v for k, v in measured[-1].items() if k not in ("wall_s", "cpu_s", "peak_rss_mb")})
         rows.append(row)
-    table = pd.DataFrame(rows)
-    fastest = table.groupby("group")["median_wall_s"].transform("min")
-    table["ratio_to_fastest_in_group"] = table["median_wall_s"] / fastest
-    if "simulated_s" in table:
-        table["real_time_factor"] = table["simulated_s"] / table["median_wall_s"]
+        table = _table(rows)
+        _write(out, table, quick, planned, failed)
     headline = summary(table, quick)
-    write_csv(table, out / "bench.csv")
-    write_json({**headline, "cases": table.to_dict("records")}, out / "bench.json")
-    save_figure(_figure(table), out / "bench.png")
+    if not table.empty:
+        save_figure(_figure(table), out / "bench.png")
+    if failed:
+        raise SimulationError(f"{len(failed)} of {len(planned)} benchmark cases failed ({'; '.join(failed.values())}); "
+                              f"the other cases are in {out / 'bench.json'} (complete: false)")
     return table, headline
 
 
