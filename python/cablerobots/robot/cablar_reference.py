@@ -69,6 +69,14 @@ def _rpy_deg(rot: np.ndarray) -> np.ndarray:
                        np.arctan2(rot[1, 0], rot[0, 0])])
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b over the last axis: np.cross's arithmetic without its per-call overhead (moveaxis,
+    broadcasting checks), which was a third of the right-hand side's time."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.einsum("...k,...k->...", a, b)[..., None]
 
@@ -116,7 +124,7 @@ class CablarReference:
         l_cmd, l_rate = self.inputs(t)
         rot = _rotation(q)
         attach = r + p.points @ rot.T
-        v_attach = vel + np.cross(w, p.points) @ rot.T
+        v_attach = vel + _cross(w, p.points) @ rot.T
         nodes = np.concatenate([p.pulleys[:, None], x, attach[:, None]], axis=1)
         node_v = np.concatenate([np.zeros((self.n_cables, 1, 3)), v, v_attach[:, None]], axis=1)
         # ExtensibleCable: l = l0 + deltaCable = lCmd, k = E A / l, kElm by the stiffness rule
@@ -161,12 +169,12 @@ class CablarReference:
         m_elm = (p.m_spec * l_cmd / n)[:, None, None]
         acc = GRAVITY + force[:, 1:n + 1] / m_elm
         f_platform = force[:, n + 1]  # the last springs' pull on the attachment points
-        moment = np.cross(p.points, f_platform @ rot).sum(axis=0)
+        moment = _cross(p.points, f_platform @ rot).sum(axis=0)
         dq = 0.5 * np.array([-q[1] * w[0] - q[2] * w[1] - q[3] * w[2],
                              q[0] * w[0] + q[2] * w[2] - q[3] * w[1],
                              q[0] * w[1] - q[1] * w[2] + q[3] * w[0],
                              q[0] * w[2] + q[1] * w[1] - q[2] * w[0]]) + K_NORM * (1 - q @ q) * q
-        dw = self.inertia_inv @ (moment - np.cross(w, p.inertia @ w))
+        dw = self.inertia_inv @ (moment - _cross(w, p.inertia @ w))
         return np.concatenate([v.ravel(), acc.ravel(), vel, GRAVITY + f_platform.sum(axis=0) / p.m_platform,
                                dq, dw])
 
