@@ -48,10 +48,11 @@ CASES = {
     "cosim_1khz": ("CABLAR closed loop", "CABLAR 1 kHz closed loop through FMU2Slave"),
     "scipy_reference": ("CABLAR Table 4", "numpy CABLAR model, scipy BDF (sparse), against the FMU in CS"),
 }
-# scipy_horizon_s: the numpy/scipy model needs ~10 CPU s per simulated 0.5 s of Table 4 (BDF,
-# steps of ~0.1-0.3 ms on the stiff cable modes), so the full bench compares the first 2 s.
+# scipy_horizon_s: with its structural sparsity pattern the numpy/scipy model does the first 10 s
+# of Table 4 in a few CPU minutes (BDF, ~31 000 steps of ~0.3 ms on the stiff cable modes;
+# 0.5 s: 16 s, 2 s: 45-70 s), the FMU over the same 10 s in a few seconds.
 SETTINGS = {
-    "full": {"cs_horizon_s": 70.0, "me_horizon_s": 10.0, "scipy_horizon_s": 2.0,
+    "full": {"cs_horizon_s": 70.0, "me_horizon_s": 10.0, "scipy_horizon_s": 10.0,
              "nelm": [1, 2, 5, 10, 20, 50], "sag_accuracy": True},
     "quick": {"cs_horizon_s": 5.0, "me_horizon_s": 0.5, "scipy_horizon_s": 0.5,
               "nelm": [2, 5, 10], "sag_accuracy": False},
