@@ -18,7 +18,8 @@ from library_fmus import fmu_dir
 
 HORIZON_S = 0.2
 
-# The trajectory comparison integrates 253 stiff states at rtol 1e-9 in scipy: minutes of CPU.
+# The trajectory comparison integrates 253 stiff states at rtol 1e-9 in scipy: ~15 CPU s since the
+# structural sparsity pattern (minutes before).
 # It runs on request (CABLEROBOTS_SLOW_TESTS=1) and in `cablerobots bench` (scipy_reference).
 slow = pytest.mark.skipif(not os.environ.get("CABLEROBOTS_SLOW_TESTS"),
                           reason="slow scipy cross-check: set CABLEROBOTS_SLOW_TESTS=1 (or run cablerobots bench)")
