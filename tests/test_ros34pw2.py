@@ -18,11 +18,28 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from test_rosenbrock import (GCC, KAPS1, MU, NONAUT, P_KAPS, P_NONAUT, P_ROBER, P_STIFF2,
-                             P_VDP, RB_BAD_INPUT, RB_C, RB_OK, ROBER_T, VDP_T, RbLib, _compile,
-                             reference,
-                             nonaut_exact, relerr, stiff2_exact)
+from test_rosenbrock import (  # noqa: F401 (reference: the fixture of the Radau reference states)
+    GCC,
+    KAPS1,
+    MU,
+    NONAUT,
+    P_KAPS,
+    P_NONAUT,
+    P_ROBER,
+    P_STIFF2,
+    P_VDP,
+    RB_BAD_INPUT,
+    RB_C,
+    RB_OK,
+    ROBER_T,
+    VDP_T,
+    RbLib,
+    _compile,
+    nonaut_exact,
+    reference,
+    relerr,
+    stiff2_exact,
+)
 
 pytestmark = pytest.mark.skipif(GCC is None, reason="gcc not available")
 
@@ -290,7 +307,7 @@ def test_counters_of_the_plain_method(lib):
 
 
 @pytest.mark.parametrize("reuse", [0, 20], ids=["fresh_jac", "reuse20"])
-def test_van_der_pol(lib, reference, reuse):
+def test_van_der_pol(lib, reference, reuse):  # noqa: F811 (the imported fixture)
     ref = reference("vdp")
     r = lib.run(P_VDP, [2.0, 0.0], 0.0, VDP_T, par=[MU], rtol=1e-6, atol=1e-10, reuse=reuse)
     assert r.rc == RB_OK and r.t == VDP_T
@@ -303,7 +320,7 @@ def test_van_der_pol(lib, reference, reuse):
 
 
 @pytest.mark.parametrize("reuse", [0, 20], ids=["fresh_jac", "reuse20"])
-def test_robertson(lib, reference, reuse):
+def test_robertson(lib, reference, reuse):  # noqa: F811 (the imported fixture)
     ref = reference("rober")
     r = lib.run(P_ROBER, [1.0, 0.0, 0.0], 0.0, ROBER_T, rtol=1e-6, atol=[1e-10, 1e-14, 1e-10],
                 ncomm=100, reuse=reuse)

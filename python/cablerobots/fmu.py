@@ -350,6 +350,7 @@ def _cvode_class():
     from fmpy.sundials import (
         CV_BDF,
         CV_ROOT_RETURN,
+        NV_DATA_S,
         SUN_COMM_NULL,
         CVode,
         CVodeCreate,
@@ -361,7 +362,6 @@ def _cvode_class():
         CVodeSolver,
         CVodeSVtolerances,
         N_VNew_Serial,
-        NV_DATA_S,
         SUNContext,
         SUNContext_Create,
         SUNContext_PushErrHandler,
@@ -393,7 +393,8 @@ def _cvode_class():
                              ("lu_factorisations", "CVodeGetNumLinSolvSetups"),
                              ("error_test_fails", "CVodeGetNumErrTestFails"),
                              ("newton_iterations", "CVodeGetNumNonlinSolvIters"),
-                             ("newton_failures", "CVodeGetNumNonlinSolvConvFails"), ("root_evals", "CVodeGetNumGEvals")):
+                             ("newton_failures", "CVodeGetNumNonlinSolvConvFails"),
+                             ("root_evals", "CVodeGetNumGEvals")):
         counters[name] = function(sundials_cvode, cvode_name, [c_void_p, POINTER(c_long)])
 
     def check(status, name):
