@@ -47,11 +47,11 @@ MODES = {"me": "ModelExchange", "cs": "CoSimulation"}
 # CVode's internal steps allowed between two output points (fmpy: 500). Stiff cables, slack
 # and snap-taut transitions need many small steps; the limit only stops a run that is stuck.
 MAX_SOLVER_STEPS = 200_000
-# CVode's highest BDF order (CVode: 5). BDF 3 is stable closer to the imaginary axis than BDF 4
-# and 5 (86 against 73 and 51 degrees): on the lightly damped cable and platform modes of CABLAR,
-# orders 4-5 held CVode at 0.4-0.7 ms steps; order 3 takes half as many steps (2 s of Table 4:
-# 2 319 against 4 984).
-MAX_BDF_ORDER = 3
+# CVode's highest BDF order: CVode's own 5. Order 3 is stable closer to the imaginary axis and
+# halves CABLAR's steps (2 s of Table 4: 2 319 against 4 984), but at the same tolerance its
+# error is about 10x larger (Examples.PayOut at rtol 1e-8: tension 0.057 N from an rtol 1e-12
+# run, against 0.005 N at order 5), which moved the examples out of their regression tubes.
+MAX_BDF_ORDER = 5
 
 
 @dataclass
@@ -789,7 +789,7 @@ def simulate(
 
     ``outputs`` defaults to the FMU's outputs; ``inputs`` is a structured array as made by
     :func:`input_signal`; ``progress`` is called with the simulation time at every output.
-    ME integrates with CVode (BDF, order 3 at most) at ``relative_tolerance`` (default 1e-5,
+    ME integrates with CVode (BDF) at ``relative_tolerance`` (default 1e-5,
     or the FMU's default experiment). Its Jacobian: ``jacobian`` None (default) takes the FMU's
     exact one where the binary exports ``cablerobots_jacobian`` (builtin FMUs; the dense matrix
     in one call), else CVode's finite differences; True takes the FMU's exact one in any case
