@@ -91,13 +91,13 @@ def _run(fmu, tmp_path, monkeypatch, **options):
 
 def test_driver_uses_the_dense_jacobian_and_falls_back_without_it(models, tmp_path, monkeypatch):
     fmu = models.fmu("MassChain")
-    dense, dense_stats = _run(fmu, tmp_path, monkeypatch)
+    dense, dense_stats = _run(fmu, tmp_path, monkeypatch, jacobian=None)
     assert dense_stats["jacobian"] == "dense" and dense_stats["jacobians"] > 0
     assert dense_stats["rhs_fd_jacobian"] == 0
 
-    # a binary without the export (an OpenModelica FMU): finite differences by default ...
+    # a binary without the export (an OpenModelica FMU): finite differences with None ...
     monkeypatch.setattr(fmu_module, "_dense_jacobian", lambda model: None)
-    differences, fd_stats = _run(fmu, tmp_path, monkeypatch)
+    differences, fd_stats = _run(fmu, tmp_path, monkeypatch, jacobian=None)
     assert fd_stats["jacobian"] == "differences" and fd_stats["rhs_fd_jacobian"] > 0
     # ... and one directional derivative per column when the exact one is asked for
     columns, column_stats = _run(fmu, tmp_path, monkeypatch, jacobian=True)
@@ -105,9 +105,9 @@ def test_driver_uses_the_dense_jacobian_and_falls_back_without_it(models, tmp_pa
     # the same Jacobian, the same solver decisions: the per-column run is the dense one
     np.testing.assert_allclose(columns[["xEnd", "yEnd"]], dense[["xEnd", "yEnd"]], rtol=0, atol=1e-9)
     np.testing.assert_allclose(differences[["xEnd", "yEnd"]], dense[["xEnd", "yEnd"]], rtol=0, atol=1e-5)
-    # and jacobian=False keeps the finite differences whatever the binary exports
+    # and the default (False) keeps the finite differences whatever the binary exports
     monkeypatch.undo()
-    _, forced = _run(fmu, tmp_path, monkeypatch, jacobian=False)
+    _, forced = _run(fmu, tmp_path, monkeypatch)
     assert forced["jacobian"] == "differences"
 
 

@@ -14,8 +14,8 @@ classes that are handed to fmpy explicitly:
   event loop (state, time, step and input events) with that solver, which also takes up to
   MAX_SOLVER_STEPS internal steps per output interval instead of fmpy's 500 (stiff cables
   released from an unstretched start made fmpy fail: "mxstep steps taken before reaching
-  tout") and the FMU's exact Jacobian: ``cablerobots_jacobian`` of a builtin FMU (the dense
-  matrix in one call), or on request one directional derivative per state.
+  tout") and, on request, the FMU's exact Jacobian: ``cablerobots_jacobian`` of a builtin FMU
+  (the dense matrix in one call), or one directional derivative per state.
 - CS: fmpy sizes its input-derivative buffer for 9 inputs whatever their number, and takes
   the slope behind the communication point; ``FMU2SlaveRun`` sets the slope of the input
   segment ahead of each step itself.
@@ -783,18 +783,18 @@ def simulate(
     output_interval: float | None = None,
     relative_tolerance: float | None = None,
     progress: Callable[[float], None] | None = None,
-    jacobian: bool | None = None,
+    jacobian: bool | None = False,
 ) -> pd.DataFrame:
     """Simulate ``fmu`` in ``mode`` 'me' or 'cs'; returns the recorded variables.
 
     ``outputs`` defaults to the FMU's outputs; ``inputs`` is a structured array as made by
     :func:`input_signal`; ``progress`` is called with the simulation time at every output.
     ME integrates with CVode (BDF) at ``relative_tolerance`` (default 1e-5,
-    or the FMU's default experiment). Its Jacobian: ``jacobian`` None (default) takes the FMU's
-    exact one where the binary exports ``cablerobots_jacobian`` (builtin FMUs; the dense matrix
-    in one call), else CVode's finite differences; True takes the FMU's exact one in any case
-    (one directional derivative per state without that export); False always takes CVode's
-    finite differences. A failure
+    or the FMU's default experiment). Its Jacobian: ``jacobian`` False (default) is CVode's finite
+    differences, with which the regression references were made; None takes the FMU's exact
+    one where the binary exports ``cablerobots_jacobian`` (builtin FMUs; the dense matrix in one
+    call: much faster for large models), else the differences; True takes the FMU's exact one in
+    any case (one directional derivative per state without that export). A failure
     raises :class:`SimulationError` naming the FMU's message and the time reached.
     Safe to call from several threads at once.
     """

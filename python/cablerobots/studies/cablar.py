@@ -119,7 +119,8 @@ def run_open_loop(fmu: Path, trajectory: Trajectory, commands, mode: str, progre
     try:
         return simulate(fmu, mode, stop_time=stop, start_values=_start_values(trajectory),
                         inputs=signal, outputs=_output_names(), output_interval=OUTPUT_INTERVAL_S,
-                        relative_tolerance=relative_tolerance, progress=update)
+                        relative_tolerance=relative_tolerance, progress=update,
+                        jacobian=None)  # ME: the FMU's dense Jacobian where exported (253 states)
     finally:
         if bar is not None:
             bar.close()
