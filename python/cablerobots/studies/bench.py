@@ -126,12 +126,12 @@ def _case(name: str, fmu_dir: Path, work: Path, options: dict | None = None) -> 
         started, cpu = time.perf_counter(), _cpu_s()
         simulate(fmu, name.split("_")[1], relative_tolerance=1e-6)
     elif name.startswith("sag_nelm_"):
-        from .sag import default_parameters, sag_curve, sag_fmu, settle_sag
+        from .sag import default_parameters, sag_curve, sag_fmu, sag_start_values, settle_sag
 
         nelm = int(name.rsplit("_", 1)[1])
         fmu = sag_fmu(nelm, fmu_dir)
         parameters = default_parameters(fmu)
-        start = {k: parameters[k] for k in ("cRot", "mSpec", "T")} | {"L": SAG_LENGTH_M}
+        start = sag_start_values(SAG_LENGTH_M, parameters)
         # timed: a fixed horizon (the cost per simulated second against nElm), as simulate_sag runs it
         started, cpu = time.perf_counter(), _cpu_s()
         simulate(fmu, "cs", stop_time=SAG_HORIZON_S, start_values=start, outputs=["sag"],

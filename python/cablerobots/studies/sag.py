@@ -103,6 +103,14 @@ def settle_time_limit_s(length_m: float, parameters: dict[str, float]) -> float:
     return MAX_STOP_TIME_S if tau is None else max(MAX_STOP_TIME_S, SETTLE_TIME_CONSTANTS * tau)
 
 
+def sag_start_values(length_m: float, parameters: dict[str, float]) -> dict[str, float]:
+    """The start values of one sag run: the cable length and, of ``parameters``, the fitted
+    ones and the tension T."""
+    start = {k: v for k, v in parameters.items() if k in FIT_PARAMETERS or k == "T"}
+    start["L"] = float(length_m)
+    return start
+
+
 def settle_sag(fmu: Path, length_m: float, parameters: dict[str, float], mode: str = "cs") -> SettledSag:
     """Run the sag test from the straight start until the sag moves by at most SETTLE_TOL_M over
     the last second: 10 s, then twice as long each time, up to :func:`settle_time_limit_s`."""
@@ -110,8 +118,7 @@ def settle_sag(fmu: Path, length_m: float, parameters: dict[str, float], mode: s
 
     if not np.isfinite(length_m) or length_m <= 0:
         raise InputError(f"cable length must be positive, got {length_m}")
-    start = {k: v for k, v in parameters.items() if k in FIT_PARAMETERS or k == "T"}
-    start["L"] = float(length_m)
+    start = sag_start_values(length_m, parameters)
     limit = settle_time_limit_s(length_m, parameters)
     stop, simulated = 10.0, 0.0
     while True:
