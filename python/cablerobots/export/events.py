@@ -554,6 +554,8 @@ class EventInputs:
     equations: Callable[[list, list], list[blt.Equation]]
     scalar_equations: Callable[[dict], list[blt.Equation]]
     target: Callable[[str, dict], Array]
+    # discrete variables no equation assigns (parameters computed at initialisation, fixed = false)
+    held: frozenset[str] = frozenset()
 
 
 def check_discrete_equations(model: EventInputs, entries: list) -> None:
@@ -609,6 +611,9 @@ def build_event_system(model: EventInputs, cont_unknowns: list, cont_solution: l
                 equations += model.scalar_equations(eq)
             else:
                 assignments += found
+        # parameters computed at initialisation (fixed = false) keep their value at events
+        assignments += [Assignment(d, pre, "parameter computed at initialisation", d.name())
+                        for d, pre in zip(discrete, model.pre) if d.name().split("[")[0] in model.held]
         ctx.complete_entries()  # every when-condition slot has its value at the event
     finally:
         ctx.mode = CONT

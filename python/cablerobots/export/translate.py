@@ -64,6 +64,23 @@ def _scalar_names(base: str, dims: list[int]) -> list[str]:
     return [f"{base}[{','.join(str(i + 1) for i in idx)}]" for idx in np.ndindex(*dims)]
 
 
+def _computed_parameters_as_discrete(dae: dict, types: dict[str, str]) -> set[str]:
+    """Real parameters with ``fixed = false`` (MSL's filter coefficients, TwoMasses'
+    ``T_final_K``) are computed by the initial equations: they become discrete variables that
+    no when-clause assigns, unknowns of the initialisation problem held constant after it.
+    (Their start value is the guess of that problem; a parameter binding that reads one is
+    refused by the lookup, as an unknown parameter.)"""
+    parameters = dae.get("p") or {}
+    computed = [name for name, entry in parameters.items()
+                if entry.get("fixed") is False and entry.get("origin") != "generated"
+                and types.get(name, "Real") == "Real"]
+    if computed:
+        discrete = dae.setdefault("z", {})
+        for name in computed:
+            discrete[name] = parameters.pop(name)
+    return set(computed)
+
+
 def _dims(entry: dict) -> list[int]:
     return [int(d) for d in entry.get("dims") or []]
 
@@ -119,6 +136,7 @@ class Translator:
     # -- main ------------------------------------------------------------------------------
     def translate(self) -> OdeModel:
         self._refuse_events()
+        self.computed_parameters = _computed_parameters_as_discrete(self.dae, self.types)
         self._declare_parameters()
         self._declare_unknowns()
         self._declare_events()
@@ -224,7 +242,8 @@ class Translator:
             discrete_init=self.discrete_init,
             equations=lambda entries, structured: self._equations(entries, structured, evaluator),
             scalar_equations=lambda eq: self._scalar_equations(eq, evaluator),
-            target=lambda name, eq: self._lookup_scalarised(name, evaluator, eq))
+            target=lambda name, eq: self._lookup_scalarised(name, evaluator, eq),
+            held=frozenset(self.computed_parameters))
 
     def _declare_discrete(self, entries: dict[str, dict]) -> tuple[list, list]:
         """Discrete variables of rumoca's ``z`` and ``m`` (but its condition array): their FMI
@@ -388,8 +407,8 @@ class Translator:
             raise ExportError(f"parameter {name} depends on itself ({self.where(entry)})")
         if entry.get("fixed") is False and entry.get("origin") != "generated":
             raise UnsupportedConstructError(
-                f"unsupported Modelica construct: parameter {name} with fixed=false ({self.where(entry)})"
-            )
+                f"unsupported Modelica construct: {self.types.get(name, 'Real')} parameter {name} with "
+                f"fixed=false ({self.where(entry)})")
         self._resolving.add(name)
         try:
             dims = _dims(entry)
@@ -1031,8 +1050,30 @@ def _unrolled_templates(structured: list) -> dict[int, tuple[dict, dict[str, int
                     f"({item.get('origin', '?')}): iteration {k + 1} has {counts[k] if k < len(counts) else 0} "
                     f"equations, its template {len(body)}")
             for j, node in enumerate(body):
-                out[index + j] = (node, dict(zip(names, values)))
+                out[index + j] = (node, _binder_values(node, names, values))
             index += counts[k]
+    return out
+
+
+def _binder_values(node: Any, names: list[str], values: tuple[int, ...]) -> dict[str, int]:
+    """The loop indices of a template body: by their names, and by the names the body reads
+    them under (in a component's for-equation rumoca writes the index ``f.i``: the loop
+    index shadows any ``i`` of the component there)."""
+    out = dict(zip(names, values))
+    stack = [node]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, dict):
+            ref = item.get("VarRef")
+            if isinstance(ref, dict):
+                name = ref.get("name")
+                name = name.get("name") if isinstance(name, dict) else name
+                for binder, value in zip(names, values):
+                    if isinstance(name, str) and name.endswith("." + binder):
+                        out[name] = value
+            stack.extend(v for v in item.values() if isinstance(v, (dict, list)))
+        elif isinstance(item, list):
+            stack.extend(item)
     return out
 
 
