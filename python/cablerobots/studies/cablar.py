@@ -249,15 +249,6 @@ def check_animation_options(speed: float, video: str) -> None:
                                    "--video gif needs nothing more")
 
 
-def cable_rigidity(fmu: Path) -> tuple[float, float]:
-    """Young's modulus (Pa) and cross-section (m2) of the FMU's cables: the feed-forward
-    compensates the stretch of exactly the cables it drives."""
-    from ..fmu.description import variables  # fmpy is heavy (~0.4 s) and the CLI imports every study
-
-    found = variables(fmu)
-    return found["E"].start, np.pi * found["diam"].start ** 2 / 4
-
-
 def feedforward(trajectory: Trajectory, sample_t: np.ndarray, nelm: int, rule: StiffnessRule | str):
     """Feed-forward winch commands for CABLAR's cables (its robot file, the defaults of the FMU) along
     ``trajectory``."""

@@ -83,6 +83,24 @@ class StudyAdapter(ABC):
         """One run with ``values`` as start values; its metrics."""
 
 
+#: the cable properties a feed-forward reads (the stretch it compensates), FMU name -> CableProperties field
+FEEDFORWARD_CABLE = {"E": "youngs_modulus_pa", "diam": "diameter_m"}
+
+
+def with_cables_of_run(robot, values: Mapping[str, float]):
+    """``robot`` with a run's cable E and diam (``E[i]``: the FMU's per-cable start values), for a
+    feed-forward that knows the cables of the run."""
+    import dataclasses
+
+    changed = {}
+    for name, field in FEEDFORWARD_CABLE.items():
+        per_cable = np.array(getattr(robot.cable, field), dtype=float)
+        for i in range(robot.n_cables):
+            per_cable[i] = float(values.get(f"{name}[{i + 1}]", per_cable[i]))
+        changed[field] = per_cable
+    return dataclasses.replace(robot, cable=dataclasses.replace(robot.cable, **changed))
+
+
 def _mode(value: Any, where: str, choices: tuple[str, ...]) -> str:
     if value not in choices:
         raise InputError(f"{where}: options.mode must be one of {', '.join(map(repr, choices))}, got {value!r}")
@@ -273,24 +291,16 @@ class CablarAdapter(StudyAdapter):
                           progress=progress)
 
     def _commands(self, fmu: Path, trajectory, structure, values: Mapping[str, float]):
-        """The feed-forward for CABLAR's cables as the FMU has them (E, diam), or as this run
-        sets them."""
-        import dataclasses
-
+        """The feed-forward for CABLAR's cables as its robot file (the FMU's defaults) has them, or
+        with this run's E and diam."""
         from ..robot.robot_file import cablar
         from ..robot.winch import feedforward_commands
-        from ..studies.cablar import FEEDFORWARD_RATE_HZ, cable_rigidity
+        from ..studies.cablar import FEEDFORWARD_RATE_HZ
 
-        youngs_modulus, area = cable_rigidity(fmu)
-        diameter = float(values["diam"]) if "diam" in values else float(np.sqrt(4 * area / np.pi))
-        youngs_modulus = float(values.get("E", youngs_modulus))
-        robot = cablar()
-        robot = dataclasses.replace(robot, cable=dataclasses.replace(robot.cable, youngs_modulus_pa=youngs_modulus,
-                                                                     diameter_m=diameter))
         sample_t = np.linspace(0.0, trajectory.total_duration_s,
                                int(round(trajectory.total_duration_s * FEEDFORWARD_RATE_HZ)) + 1)
-        return feedforward_commands(trajectory, sample_t, robot, nelm=structure["nElm"],
-                                    rule=structure["stiffnessRule"])
+        return feedforward_commands(trajectory, sample_t, with_cables_of_run(cablar(), values),
+                                    nelm=structure["nElm"], rule=structure["stiffnessRule"])
 
     def prepare(self, fmu, structure) -> Any:
         if self.options["feedforward"] == "sample":
@@ -345,8 +355,6 @@ class TrajectoryAdapter(StudyAdapter):
         "feedforward": ("nominal", "nominal (once, from the robot file's cables) or sample (per run, from its E, "
                                    "diam)"),
     }
-    CABLE_PROPERTIES = {"E": "youngs_modulus_pa", "diam": "diameter_m"}  # what the feed-forward reads
-
     def __init__(self, options: Mapping[str, Any] | None = None, where: str = "spec",
                  base_dir: Path | None = None) -> None:
         import hashlib
@@ -402,18 +410,6 @@ class TrajectoryAdapter(StudyAdapter):
         return robot_fmu(self.robot.n_cables, structure["nElm"], structure["stiffnessRule"], fmu_dir, backend,
                          progress=progress)
 
-    def _robot_of(self, values: Mapping[str, float]):
-        """The robot file's robot with this run's cable E and diam, for its feed-forward."""
-        import dataclasses
-
-        changed = {}
-        for name, attribute in self.CABLE_PROPERTIES.items():
-            per_cable = np.array(getattr(self.robot.cable, attribute), dtype=float)
-            for i in range(self.robot.n_cables):
-                per_cable[i] = float(values.get(f"{name}[{i + 1}]", per_cable[i]))
-            changed[attribute] = per_cable
-        return dataclasses.replace(self.robot, cable=dataclasses.replace(self.robot.cable, **changed))
-
     def _commands(self, robot, structure):
         from ..studies.trajectory import study_feedforward
 
@@ -429,7 +425,7 @@ class TrajectoryAdapter(StudyAdapter):
 
         from ..studies.trajectory import results_table, robot_start_values, run_cosim, run_open_loop, summarize
 
-        robot = self.robot if context is not None else self._robot_of(values)
+        robot = self.robot if context is not None else with_cables_of_run(self.robot, values)
         commands = context if context is not None else self._commands(robot, structure)
         start = {**robot_start_values(self.robot, self.trajectory, commands.tensions_n[0]), **values}
         started = time.perf_counter()

@@ -43,7 +43,8 @@ def test_hold_metrics_are_those_of_a_direct_run_with_the_same_start_values(tmp_p
     t0 = np.array([t0[f"T0[{i}]"] for i in range(1, 9)])
     names = [f"r[{i}]" for i in (1, 2, 3)] + [f"T[{i}]" for i in range(1, 9)]
     for _, row in result.table.iterrows():
-        direct = simulate(fmu, "cs", stop_time=0.5, start_values={"robot.mSpec": row["robot.mSpec"]},
+        every_cable = {f"robot.mSpec[{i}]": row["robot.mSpec"] for i in range(1, 9)}  # the spec's array name
+        direct = simulate(fmu, "cs", stop_time=0.5, start_values=every_cable,
                           outputs=names, output_interval=0.01, relative_tolerance=1e-6)
         r, tensions = direct[names[:3]].to_numpy(), direct[names[3:]].to_numpy()
         assert row["max_position_deviation_mm"] == pytest.approx(np.linalg.norm(r - r[0], axis=1).max() * 1e3,
@@ -75,7 +76,7 @@ def test_cablar_tracking_suffers_when_the_feedforward_does_not_know_the_cable(tm
     that; computed with the run's E (sample) it is compensated. At the FMU's own E the two
     feed-forwards are the same commands, so the runs agree exactly."""
     fmu = cablar_fmu(fmu_dir=fmu_dir(), backend=backend())  # built when missing or stale
-    nominal = next(float(v.start) for v in read_model_description(str(fmu)).modelVariables if v.name == "E")
+    nominal = next(float(v.start) for v in read_model_description(str(fmu)).modelVariables if v.name == "E[1]")
     tables = {}
     for feedforward in ("nominal", "sample"):
         folder = tmp_path / feedforward
