@@ -1,7 +1,9 @@
 """The paper's tables as package data: shapes, units, and the transcription itself.
 
-When the paper text is available (/work/shared/paper), every value of Tables 1, 2, 4 and 6 is
-compared with the numbers parsed from it at test time; otherwise that part is skipped.
+Every value of Tables 1, 2, 4 and 6 (and the printed figures of Table 3) is compared with the
+numbers parsed from the paper's own text: its tables, verbatim, are kept beside this test
+(data/othman2018_tables.txt, with source and licence). Where the whole paper is available
+(/work/shared/paper), that excerpt is checked against it too.
 """
 
 from __future__ import annotations
@@ -16,15 +18,28 @@ import pytest
 from cablerobots import tables
 
 PAPER_TEXT = Path("/work/shared/paper/othman2018-dynamic-cable-model.txt")
+TABLES_EXCERPT = Path(__file__).parent / "data" / "othman2018_tables.txt"
+#: The excerpt's sections: (first words, the words that follow it in the paper).
+SECTIONS = [("Table 1.", "Table 2."), ("Table 2.", "Table 3."), ("Table 3.", "Table 4."),
+            ("Table 4.", "For simplification"), ("Table 6.", "4.3.")]
 _NUMBER = re.compile(r"-?\d+\.\d+")
 
 
 # ----------------------------------------------------------------------------- paper parsing
 @pytest.fixture(scope="module")
 def paper() -> str:
+    """The paper's tables as printed (the excerpt; its comment lines dropped)."""
+    text = TABLES_EXCERPT.read_text(encoding="utf-8")
+    return "\n".join(line for line in text.splitlines() if not line.startswith("#")) + "\n4.3.\n"
+
+
+def test_the_kept_tables_are_the_papers_text_verbatim():
     if not PAPER_TEXT.is_file():
-        pytest.skip(f"paper text not available at {PAPER_TEXT}")
-    return PAPER_TEXT.read_text(encoding="utf-8")
+        pytest.skip(f"the whole paper is not available at {PAPER_TEXT}; the kept excerpt is used as it is")
+    full = PAPER_TEXT.read_text(encoding="utf-8")
+    kept = TABLES_EXCERPT.read_text(encoding="utf-8")
+    for start, end in SECTIONS:
+        assert _section(full, start, end).rstrip() in kept, start
 
 
 def _section(text: str, start: str, end: str) -> str:
@@ -155,7 +170,7 @@ def test_table3_matches_paper_text(paper):
 
 
 def test_table4_matches_paper_text(paper):
-    section = _section(paper, "Table 4.", "For simplification")
+    section = _section(paper, "Table 4.", "Table 6.")
     # Labels are OCR-mangled in places (P_{I}, P_{g}); rows are taken in order of appearance.
     printed = _rows(section, "P_", 3)
     assert printed.shape == (13, 3)

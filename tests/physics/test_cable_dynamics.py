@@ -34,6 +34,7 @@ N = 5
 
 # (rule, E): the paper's rule at the paper's E, and the series rule with a softer cable so that
 # both oscillate at about 40-50 Hz (the series rule at 125 GPa would be 250 Hz).
+FREQUENCY_RTOL = 3e-4
 FREQUENCY_CASES = [(StiffnessRule.paper, 125e9), (StiffnessRule.series, 5e9)]
 
 
@@ -43,9 +44,11 @@ def test_first_axial_natural_frequency_of_a_hanging_load(cable_fmus, rule, E, mo
     """Released from the unstretched cable without damping, the load oscillates about its
     static position. Its frequency must be the first eigenfrequency of the axial chain (the
     nElm element masses and the load on nElm+1 springs k_elm in series, the top fixed), from
-    scipy's generalised eigenproblem K·x = ω²·M·x, within 1 % (measured: ~3e-5): gravity only
+    scipy's generalised eigenproblem K·x = ω²·M·x, within 0.03 % (measured: ~3e-5): gravity only
     shifts the equilibrium, and the pull-only springs stay taut (the stretch returns to zero
-    only at the top of each swing, where the smooth slack law differs from Hooke's by ~1 mN)."""
+    only at the top of each swing, where the smooth slack law differs from Hooke's by ~1 mN).
+    The tolerance sees the cable's own mass: without it (the load on the series stiffness alone)
+    the frequency is ~0.2 % higher, several tolerances away."""
     L, m_load, m_spec, diam = 1.0, 1.0, 0.012, 0.005
     EA = E * area(diam)
     k_elm = element_stiffness(rule, N, EA, L)
@@ -59,7 +62,9 @@ def test_first_axial_natural_frequency_of_a_hanging_load(cable_fmus, rule, E, mo
                              relative_tolerance=1e-9)
     measured, crossings = oscillation_frequency(df["time"].to_numpy(), df["zLoad"].to_numpy())
     assert crossings >= 39
-    assert measured == pytest.approx(f[0], rel=1e-2), (measured, f[:3])
+    assert measured == pytest.approx(f[0], rel=FREQUENCY_RTOL), (measured, f[:3])
+    massless = np.sqrt(k_elm / (N + 1) / m_load) / (2 * np.pi)
+    assert abs(massless / f[0] - 1) > 3 * FREQUENCY_RTOL, "the tolerance cannot tell the cable's mass"
     # the amplitude: twice the static drop peak to peak, i.e. the motion is about equilibrium
     static = G * (m_load + np.arange(N + 1) * m_spec * L / N).sum() / k_elm
     assert np.ptp(df["zLoad"].to_numpy()) == pytest.approx(2 * static, rel=0.02)
