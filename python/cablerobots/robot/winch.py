@@ -40,7 +40,9 @@ from cablerobots.robot.geometry import (
     angular_acceleration_from_rpy_rates,
     angular_velocity_from_rpy_rates,
 )
-from cablerobots.robot.tension import solve_tensions_many
+from cablerobots.robot.kinematics import _short_cable_message, inverse_kinematics_many, short_cable
+from cablerobots.robot.tension import _robot_bounds, required_wrenches, solve_tensions_many
+from cablerobots.robot.tension_methods import _check_method, distribute_many
 from cablerobots.robot.trajectory import Trajectory
 from cablerobots.stiffness import StiffnessRule, stiffness_factor
 
@@ -172,6 +174,7 @@ def feedforward_commands(
     t_min_n: float | None = None,
     t_max_n: float | None = None,
     t_ref: str | float | ArrayLike = "floor",
+    method: str = "qp",
 ) -> WinchCommands:
     """Inverse kinematics + tension distribution + stretch compensation along a trajectory.
 
@@ -190,12 +193,18 @@ def feedforward_commands(
     t_min_n, t_max_n, t_ref
         Tension distribution settings, see :func:`cablerobots.robot.tension.solve_tensions`
         (bounds default to the robot's).
+    method
+        The tension distribution, one of
+        :data:`cablerobots.robot.tension_methods.TENSION_METHODS`: ``"qp"`` (default, with
+        ``t_ref``) or a method of :func:`~cablerobots.robot.tension_methods.distribute_many`
+        (``t_ref`` ignored).
 
     Raises
     ------
     InputError
         If a sampled pose is unreachable (the message names the pose) or a parameter is bad.
     """
+    _check_method(method)
     robot = robot_or_cablar(robot)
     nelm = robot.cable.n_elm if nelm is None else nelm
     rule = robot.cable.stiffness_rule if rule is None else rule
@@ -210,18 +219,16 @@ def feedforward_commands(
     alpha = angular_acceleration_from_rpy_rates(
         samples.rpy_rad, samples.rpy_rate_rad_s, samples.rpy_acc_rad_s2
     )
-    solutions = solve_tensions_many(
-        samples.position_m,
-        samples.rpy_rad,
-        robot,
-        linear_acceleration_m_s2=samples.acceleration_m_s2 if include_inertia else None,
-        angular_velocity_rad_s=omega if include_inertia else None,
-        angular_acceleration_rad_s2=alpha if include_inertia else None,
-        t_min_n=t_min_n,
-        t_max_n=t_max_n,
-        t_ref=t_ref,
-    )
-    lengths, tensions = solutions.cable_states.lengths_m, solutions.tensions_n
+    motion = {"linear_acceleration_m_s2": samples.acceleration_m_s2 if include_inertia else None,
+              "angular_velocity_rad_s": omega if include_inertia else None,
+              "angular_acceleration_rad_s2": alpha if include_inertia else None}
+    if method == "qp":
+        solutions = solve_tensions_many(samples.position_m, samples.rpy_rad, robot, **motion,
+                                        t_min_n=t_min_n, t_max_n=t_max_n, t_ref=t_ref)
+        lengths, tensions = solutions.cable_states.lengths_m, solutions.tensions_n
+    else:
+        lengths, tensions = _distributed(method, samples.position_m, samples.rpy_rad, robot, motion,
+                                         t_min_n, t_max_n)
     return WinchCommands(
         time_s=times,
         geometric_lengths_m=lengths,
@@ -230,3 +237,20 @@ def feedforward_commands(
             lengths, tensions, youngs_modulus, area, nelm, rule
         ),
     )
+
+
+def _distributed(method: str, positions_m: np.ndarray, rpy_rad: np.ndarray, robot: CableRobot, motion: dict,
+                 t_min_n: float | None, t_max_n: float | None) -> tuple[np.ndarray, np.ndarray]:
+    """Cable lengths and the tensions of a :mod:`~cablerobots.robot.tension_methods` method
+    (vectorised over the samples) along the sampled poses; the first pose without tensions
+    raises its :class:`~cablerobots.errors.InfeasiblePoseError`."""
+    states = inverse_kinematics_many(positions_m, rpy_rad, robot, check_lengths=False)
+    short = short_cable(states)
+    if short is not None:
+        raise InputError(_short_cable_message(states.position_m[short[0]], short[1]))
+    wrenches = required_wrenches(states.rpy_rad, robot, motion["linear_acceleration_m_s2"],
+                                 motion["angular_velocity_rad_s"], motion["angular_acceleration_rad_s2"],
+                                 rotation=states.rotation)
+    low, high = _robot_bounds(robot, t_min_n, t_max_n)
+    found = distribute_many(method, states.structure_matrix, wrenches, low, high, positions_m=states.position_m)
+    return states.lengths_m, found.tensions_n

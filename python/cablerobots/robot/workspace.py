@@ -224,12 +224,15 @@ def position_grid(
     upper_m: ArrayLike,
     step_m: float,
     fixed_m: Mapping[str, float] | None = None,
+    *,
+    max_points: int | None = 50_000_000,
 ) -> PoseGrid:
     """Positions on a grid of spacing ``step_m`` over the box [lower, upper], with some axes
     held at a value (a slice: ``fixed_m={"x": 0.4}`` gives the y-z plane at x = 0.4 m).
 
     Each free axis runs from lower to upper in steps of ``step_m`` (upper included when it
-    falls on the grid, to 1e-9 of a step).
+    falls on the grid, to 1e-9 of a step). More than ``max_points`` poses are refused (None:
+    no limit; the caller has checked).
     """
     lower = np.asarray(lower_m, dtype=float)
     upper = np.asarray(upper_m, dtype=float)
@@ -253,8 +256,8 @@ def position_grid(
         else:
             count = int(np.floor((upper[k] - lower[k]) / step_m + 1e-9)) + 1
             axes.append(lower[k] + step_m * np.arange(count))
-    if np.prod([axis.size for axis in axes]) > 50_000_000:
-        raise InputError("the grid has more than 5e7 points: use a larger step or a slice")
+    if max_points is not None and np.prod([axis.size for axis in axes]) > max_points:
+        raise InputError(f"the grid has more than {max_points:.0e} points: use a larger step or a slice")
     mesh = np.meshgrid(*axes, indexing="ij")
     return PoseGrid(axes=tuple(axes), positions_m=np.stack([g.ravel() for g in mesh], axis=-1))
 

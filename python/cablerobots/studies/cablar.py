@@ -42,6 +42,8 @@ from ..stiffness import StiffnessRule
 from . import trajectory as study
 from .parameters import element_count
 from .run_figures import CABLAR_PAPER
+from .run_interference import FIGURE as INTERFERENCE_FIGURE
+from .run_interference import interference_figure, interference_summary, run_interference
 
 CABLAR_MODEL = "CableRobots.Robots.CABLAR"
 N_CABLES = 8
@@ -187,10 +189,11 @@ def run(trajectory_file: Path | str | None = None, rule: StiffnessRule | str = S
         mode: str = "cs",
         out: Path | str = "results/cablar", fmu_dir: Path | str | None = None, backend: str = "auto",
         progress: bool = True, animate: bool = False, speed: float = DEFAULT_SPEED,
-        video: str = "gif") -> CablarRun:
-    """The whole study; writes results.csv, the figures (:data:`FIGURES`) and summary.json into
-    ``out``; with ``animate`` also animation.html and animation.<video> (played ``speed`` times
-    real time), from the lumped-mass positions recorded along the run."""
+        video: str = "gif", tension_method: str = "qp") -> CablarRun:
+    """The whole study; writes results.csv, the figures (:data:`FIGURES` and the interference's
+    fig_interference.png) and summary.json into ``out``; with ``animate`` also animation.html and
+    animation.<video> (played ``speed`` times real time), from the lumped-mass positions recorded
+    along the run. The feed-forward's tensions are distributed by ``tension_method``."""
     from ..output import prepare_output_dir, study_outputs, write_csv, write_json
 
     if mode not in MODES:
@@ -199,14 +202,15 @@ def run(trajectory_file: Path | str | None = None, rule: StiffnessRule | str = S
     if animate:
         check_animation_options(speed, video)
     nelm = element_count(nelm)
+    study.check_tension_method(tension_method)
     trajectory = load_trajectory(trajectory_file)
     sample_t = np.linspace(0.0, trajectory.total_duration_s,
                            int(round(trajectory.total_duration_s * FEEDFORWARD_RATE_HZ)) + 1)
-    commands = feedforward(trajectory, sample_t, nelm, rule)
+    commands = feedforward(trajectory, sample_t, nelm, rule, tension_method)
     out = prepare_output_dir(out)
     fmu = cablar_fmu(nelm, rule, fmu_dir, backend,
                      progress=(lambda s: print(s, file=sys.stderr, flush=True)) if progress else None)
-    record = recorded_variables(N_CABLES, nelm) if animate else []
+    record = recorded_variables(N_CABLES, nelm)  # the lumped masses: interference, animation
     started = time.perf_counter()
     if mode == "cosim":
         raw = run_cosim(fmu, trajectory, commands, progress, record=record)
@@ -216,13 +220,18 @@ def run(trajectory_file: Path | str | None = None, rule: StiffnessRule | str = S
     results = results_table(raw, trajectory)
     summary = summarize(results, wall, mode, rule, nelm, fmu)
     summary["feedforward_tension_range_N"] = [float(commands.tensions_n.min()), float(commands.tensions_n.max())]
+    summary["tension_method"] = tension_method
     if summary["any_nan"]:
         raise SimulationError(f"the CABLAR {mode} run produced NaN values")
+    clearances = run_interference(raw, N_CABLES, nelm, cablar().cable.diameter_m)
+    summary["interference"] = interference_summary(clearances)
     label = f"CABLAR, {rule.name} stiffness, nElm = {nelm}, {mode}"
     with study_outputs(out) as stage:
         write_csv(results, stage / "results.csv")
         write_figures(results, stage, label, trajectory, commands,
                       "Table 4 waypoints" if trajectory_file is None else "waypoints")
+        interference_figure(clearances, f"Cable interference, straight vs sagging ({label})",
+                            stage / INTERFERENCE_FIGURE)
         if animate:
             from ..animation import scene_from_recording, write_animation
 
@@ -258,10 +267,11 @@ def cable_properties(fmu: Path) -> tuple[np.ndarray, np.ndarray]:
     return tuple(np.array([found[e].start for e in array_elements(found, name)]) for name in ("E", "diam"))
 
 
-def feedforward(trajectory: Trajectory, sample_t: np.ndarray, nelm: int, rule: StiffnessRule | str):
+def feedforward(trajectory: Trajectory, sample_t: np.ndarray, nelm: int, rule: StiffnessRule | str,
+                tension_method: str = "qp"):
     """Feed-forward winch commands for CABLAR's cables (its robot file, the defaults of the FMU) along
-    ``trajectory``."""
-    return study.feedforward(cablar(), trajectory, nelm, rule, sample_t)
+    ``trajectory``, the tensions distributed by ``tension_method``."""
+    return study.feedforward(cablar(), trajectory, nelm, rule, sample_t, tension_method=tension_method)
 
 
 def format_summary(summary: dict) -> str:
@@ -280,9 +290,9 @@ def _command(args: argparse.Namespace) -> int:
     from .run_figures import FIGURES
 
     run_result = run(args.trajectory, args.stiffness, args.nelm, args.mode, args.out, args.fmus, args.backend,
-                     animate=args.animate, speed=args.speed, video=args.video)
+                     animate=args.animate, speed=args.speed, video=args.video, tension_method=args.tension_method)
     print(format_summary(run_result.summary))
-    written = ["results.csv", *FIGURES, "summary.json"]
+    written = ["results.csv", *FIGURES, INTERFERENCE_FIGURE, "summary.json"]
     if args.animate:
         written += ["animation.html", f"animation.{args.video}"]
     print(f"wrote {Path(args.out) / written[0]}, " + ", ".join(written[1:]))
@@ -306,6 +316,7 @@ def add_command(sub: argparse._SubParsersAction) -> None:
                    help="element stiffness rule (CableRobots.Types.StiffnessRule)")
     p.add_argument("--nelm", type=int, default=5, help="elements per cable (default 5)")
     p.add_argument("--mode", default="cs", choices=MODES, help="me, cs or cosim (closed loop at 1 kHz)")
+    study.add_tension_method_argument(p)
     p.add_argument("--out", default="results/cablar", help="output directory")
     p.add_argument("--fmus", help=FMUS_HELP)
     add_backend_argument(p)

@@ -17,7 +17,9 @@ instantiated, so robots with the same cable count share one FMU.
 
 Writes ``results.csv`` (time, desired and simulated pose, T1..Tn, l1..ln, k1..kn, m1..mn),
 ``fig_position.png``, ``fig_orientation.png``, ``fig_tensions.png``, ``fig_lengths.png``,
-``robot.toml`` (the robot file that ran) and ``summary.json``.
+``fig_interference.png`` (the closest approaches of the cables, straight and sagging,
+:mod:`cablerobots.studies.run_interference`), ``robot.toml`` (the robot file that ran) and
+``summary.json``. ``--tension-method`` chooses the feed-forward's tension distribution.
 """
 
 from __future__ import annotations
@@ -32,16 +34,20 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..animation import recorded_variables
 from ..errors import InputError, SimulationError
 from ..library import FMUS_HELP, add_backend_argument
 from ..robot.cable_robot import CableRobot
 from ..robot.controller import PoseController
 from ..robot.kinematics import inverse_kinematics_many
 from ..robot.robot_file import bundled_trajectory, parse_robot, robot_text
+from ..robot.tension_methods import TENSION_METHODS
 from ..robot.trajectory import Trajectory
 from ..stiffness import NAMES as STIFFNESS_RULES
 from ..stiffness import StiffnessRule
 from .parameters import element_count
+from .run_interference import FIGURE as INTERFERENCE_FIGURE
+from .run_interference import interference_figure, interference_summary, run_interference
 
 ROBOT_MODEL = "CableRobots.Robots.CableRobot"
 MODES = ("me", "cs", "cosim")
@@ -135,27 +141,37 @@ def output_names(n_cables: int) -> list[str]:
 # running it
 # --------------------------------------------------------------------------------------
 def feedforward(robot: CableRobot, trajectory: Trajectory, nelm: int, rule: StiffnessRule | str,
-                sample_t: np.ndarray | None = None, floor_margin_n: float = 0.0):
+                sample_t: np.ndarray | None = None, floor_margin_n: float = 0.0, tension_method: str = "qp"):
     """Feed-forward winch commands for the robot's cables along ``trajectory`` (at 100 Hz by default),
-    the tensions distributed in [min + floor_margin_n, max]."""
+    the tensions distributed in [min + floor_margin_n, max] by ``tension_method``
+    (:data:`cablerobots.robot.tension_methods.TENSION_METHODS`)."""
     from ..robot.winch import feedforward_commands
 
     if sample_t is None:
         sample_t = np.linspace(0.0, trajectory.total_duration_s,
                                int(round(trajectory.total_duration_s * FEEDFORWARD_RATE_HZ)) + 1)
     return feedforward_commands(trajectory, sample_t, robot, nelm=nelm, rule=rule,
-                                t_min_n=robot.tension_min_n + floor_margin_n)
+                                t_min_n=robot.tension_min_n + floor_margin_n, method=tension_method)
 
 
-def study_feedforward(robot: CableRobot, trajectory: Trajectory, nelm: int, rule: StiffnessRule):
+def study_feedforward(robot: CableRobot, trajectory: Trajectory, nelm: int, rule: StiffnessRule,
+                      tension_method: str = "qp"):
     """The commands of a run and the floor they were distributed above: (1 + FLOOR_MARGIN) times the
     robot's floor where every pose allows it, else the floor itself (the bounds decide what is
     reachable; the margin only keeps the simulated tensions off the floor)."""
+    check_tension_method(tension_method)
     margin = FLOOR_MARGIN * robot.tension_min_n
     try:
-        return feedforward(robot, trajectory, nelm, rule, floor_margin_n=margin), robot.tension_min_n + margin
+        return (feedforward(robot, trajectory, nelm, rule, floor_margin_n=margin, tension_method=tension_method),
+                robot.tension_min_n + margin)
     except InputError:
-        return feedforward(robot, trajectory, nelm, rule), robot.tension_min_n
+        return feedforward(robot, trajectory, nelm, rule, tension_method=tension_method), robot.tension_min_n
+
+
+def check_tension_method(method: str) -> None:
+    """Refuse an unknown tension distribution method, naming the known ones (before any run)."""
+    if method not in TENSION_METHODS:
+        raise InputError(f"unknown tension method {method!r}: choose one of {', '.join(TENSION_METHODS)}")
 
 
 def progress_bar(total_s: float, label: str):
@@ -388,8 +404,10 @@ def load_robot_and_trajectory(robot_arg: str | Path,
 
 def run(robot: str | Path, trajectory_file: Path | str | None = None, mode: str = "cs", nelm: int | None = None,
         rule: StiffnessRule | str | None = None, out: Path | str = "results/trajectory",
-        fmu_dir: Path | str | None = None, backend: str = "auto", progress: bool = True) -> TrajectoryRun:
-    """The whole study (module docstring); ``nelm`` and ``rule`` default to the robot file's."""
+        fmu_dir: Path | str | None = None, backend: str = "auto", progress: bool = True,
+        tension_method: str = "qp") -> TrajectoryRun:
+    """The whole study (module docstring); ``nelm`` and ``rule`` default to the robot file's, the
+    feed-forward's tensions are distributed by ``tension_method``."""
     from ..output import prepare_output_dir, study_outputs, write_csv, write_json
 
     if mode not in MODES:
@@ -398,23 +416,29 @@ def run(robot: str | Path, trajectory_file: Path | str | None = None, mode: str 
     the_robot, text, trajectory = load_robot_and_trajectory(robot, trajectory_file)
     rule = StiffnessRule.of(the_robot.cable.stiffness_rule if rule is None else rule)
     nelm = element_count(the_robot.cable.n_elm if nelm is None else nelm)
-    commands, floor = study_feedforward(the_robot, trajectory, nelm, rule)
+    commands, floor = study_feedforward(the_robot, trajectory, nelm, rule, tension_method)
     out = prepare_output_dir(out)
     say = (lambda s: print(s, file=sys.stderr, flush=True)) if progress else None
     fmu = robot_fmu(the_robot.n_cables, nelm, rule, fmu_dir, backend, progress=say)
     start = robot_start_values(the_robot, trajectory, commands.tensions_n[0])
+    record = recorded_variables(the_robot.n_cables, nelm)  # the lumped masses, for the interference
     started = time.perf_counter()
     if mode == "cosim":
-        raw = run_cosim(fmu, the_robot, trajectory, commands, start, progress=progress, label=the_robot.name)
+        raw = run_cosim(fmu, the_robot, trajectory, commands, start, progress=progress, label=the_robot.name,
+                        record=record)
     else:
-        raw = run_open_loop(fmu, trajectory, commands, mode, start, progress=progress, label=the_robot.name)
+        raw = run_open_loop(fmu, trajectory, commands, mode, start, progress=progress, label=the_robot.name,
+                            record=record)
     wall = time.perf_counter() - started
     results = results_table(raw, trajectory, the_robot.n_cables)
     summary = summarize(results, the_robot, wall, mode, rule, nelm, fmu)
     summary["feedforward_tension_range_N"] = [float(commands.tensions_n.min()), float(commands.tensions_n.max())]
     summary["feedforward_floor_N"] = floor
+    summary["tension_method"] = tension_method
     if summary["any_nan"]:
         raise SimulationError(f"the {the_robot.name} {mode} run produced NaN values")
+    clearances = run_interference(raw, the_robot.n_cables, nelm, the_robot.cable.diameter_m)
+    summary["interference"] = interference_summary(clearances)
     label = f"{the_robot.name}, {rule.name} stiffness, nElm = {nelm}, {mode}"
     with study_outputs(out) as stage:
         write_csv(results, stage / "results.csv")
@@ -425,6 +449,8 @@ def run(robot: str | Path, trajectory_file: Path | str | None = None, mode: str 
         cable_figure(results, "T", "tension (N)", f"Cable tensions and their bounds ({label})",
                      stage / "fig_tensions.png", (the_robot.tension_min_n, the_robot.tension_max_n))
         cable_figure(results, "l", "unstretched length (m)", f"Cable lengths ({label})", stage / "fig_lengths.png")
+        interference_figure(clearances, f"Cable interference, straight vs sagging ({label})",
+                            stage / INTERFERENCE_FIGURE)
         (stage / "robot.toml").write_text(text, encoding="utf-8")
         write_json(summary, stage / "summary.json")
     return TrajectoryRun(results, summary)
@@ -444,10 +470,10 @@ def format_summary(summary: dict) -> str:
 
 def _command(args: argparse.Namespace) -> int:
     run_result = run(args.robot, args.trajectory, args.mode, args.nelm, args.stiffness, args.out, args.fmus,
-                     args.backend)
+                     args.backend, tension_method=args.tension_method)
     print(format_summary(run_result.summary))
     print(f"wrote {Path(args.out) / 'results.csv'}, fig_position.png, fig_orientation.png, fig_tensions.png, "
-          "fig_lengths.png, robot.toml, summary.json")
+          f"fig_lengths.png, {INTERFERENCE_FIGURE}, robot.toml, summary.json")
     return 0
 
 
@@ -461,7 +487,15 @@ def add_command(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--nelm", type=int, help="elements per cable (default: the robot file's [cable] nElm)")
     p.add_argument("--stiffness", choices=STIFFNESS_RULES,
                    help="element stiffness rule (default: the robot file's [cable] stiffnessRule)")
+    add_tension_method_argument(p)
     p.add_argument("--out", default="results/trajectory", help="output directory")
     p.add_argument("--fmus", help=FMUS_HELP)
     add_backend_argument(p)
     p.set_defaults(func=_command)
+
+
+def add_tension_method_argument(p: argparse.ArgumentParser, default: str = "qp") -> None:
+    """--tension-method of the feed-forward (and the workspace's tensions). Any text is taken here
+    so that an unknown name is bad input of the study (exit 3, naming the known methods)."""
+    p.add_argument("--tension-method", default=default, metavar="METHOD",
+                   help=f"tension distribution: {', '.join(TENSION_METHODS)} (default {default})")
