@@ -102,8 +102,8 @@ def _contact_time(time_s: np.ndarray, touching: np.ndarray) -> float:
     """Time during which ``touching`` holds, each sample standing for its interval."""
     if time_s.size < 2:
         return 0.0
-    weights = np.gradient(time_s)
-    return float(np.sum(weights[touching]))
+    edges = np.concatenate([time_s[:1], 0.5 * (time_s[1:] + time_s[:-1]), time_s[-1:]])
+    return float(np.sum(np.diff(edges)[touching]))
 
 
 def _geometry_summary(run: RunInterference, geometry: str) -> dict:
