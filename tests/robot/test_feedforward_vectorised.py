@@ -12,13 +12,14 @@ from cablerobots.robot.geometry import (
     angular_velocity_from_rpy_rates,
 )
 from cablerobots.robot.kinematics import inverse_kinematics, inverse_kinematics_many
-from cablerobots.robot.robot_file import cablar
+from cablerobots.robot.robot_file import bundled_trajectory, cablar, read_robot
 from cablerobots.robot.tension import (
     required_wrench,
     required_wrenches,
     solve_tensions,
     solve_tensions_many,
 )
+from cablerobots.robot.tension_methods import TENSION_METHODS
 from cablerobots.robot.trajectory import Trajectory, Waypoint
 from cablerobots.robot.winch import commanded_lengths, feedforward_commands
 
@@ -108,3 +109,39 @@ def test_repeated_poses_share_one_qp_and_get_identical_tensions():
     assert np.array_equal(solutions.tensions_n[0], solutions.tensions_n[2])
     assert np.array_equal(solutions.tensions_n[3], solutions.tensions_n[5])
     assert np.array_equal(solutions.tensions_n[4], solve_tensions(positions[4]).tensions_n)
+
+
+@pytest.mark.parametrize("method", TENSION_METHODS)
+@pytest.mark.parametrize("name", ["CABLAR", "IPAnema2", "CoGiRo"])
+def test_every_tension_method_feeds_forward_tensions_that_hold_the_platform(name, method):
+    """The feed-forward with ``method``: along the robot's example trajectory (100 Hz, inertia
+    included) every tension lies within the robot's bounds and the cables apply the wrench that
+    Newton-Euler asks of them at each sample (A·T = w, w from required_wrench pose by pose)."""
+    robot = read_robot(name)
+    trajectory = Trajectory.from_csv(bundled_trajectory(name), x_offset_m=0.0)
+    times = trajectory.sample_times(0.01)
+    commands = feedforward_commands(trajectory, times, robot, method=method)
+    tensions = commands.tensions_n
+    assert np.all(tensions >= robot.tension_min_n) and np.all(tensions <= robot.tension_max_n)
+    samples = trajectory.sample(times)
+    omega = angular_velocity_from_rpy_rates(samples.rpy_rad, samples.rpy_rate_rad_s)
+    alpha = angular_acceleration_from_rpy_rates(samples.rpy_rad, samples.rpy_rate_rad_s, samples.rpy_acc_rad_s2)
+    for k in range(0, times.size, 37):
+        state = inverse_kinematics(samples.position_m[k], samples.rpy_rad[k], robot)
+        wrench = required_wrench(samples.rpy_rad[k], robot, samples.acceleration_m_s2[k], omega[k], alpha[k])
+        np.testing.assert_allclose(state.structure_matrix @ tensions[k], wrench, atol=1e-7 * (1 + abs(wrench).max()))
+        np.testing.assert_allclose(commands.geometric_lengths_m[k], state.lengths_m, rtol=0, atol=1e-12)
+
+
+def test_the_qp_method_is_the_default_feed_forward():
+    trajectory = _rotating_trajectory()
+    times = trajectory.sample_times(0.05)
+    default = feedforward_commands(trajectory, times, nelm=5, rule="paper")
+    chosen = feedforward_commands(trajectory, times, nelm=5, rule="paper", method="qp")
+    np.testing.assert_array_equal(default.tensions_n, chosen.tensions_n)
+
+
+def test_an_unknown_tension_method_is_refused_naming_the_known_ones():
+    trajectory = _rotating_trajectory()
+    with pytest.raises(InputError, match="unknown tension method 'lp': choose one of qp, closed-form"):
+        feedforward_commands(trajectory, trajectory.sample_times(0.1), method="lp")

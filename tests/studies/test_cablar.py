@@ -126,3 +126,33 @@ def test_cli_unreachable_pose_is_a_one_line_error(tmp_path, capsys):
     code = main(["cablar", "--trajectory", str(far), "--out", str(tmp_path / "o"), "--fmus", str(fmu_dir())])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 3 and len(err) == 1 and "unreachable" in err[0]
+
+
+def test_interference_of_the_run_compares_straight_and_sagging_cables(runs):
+    """summary.json's interference entry and fig_interference.png: every pair of the 8 cables and
+    every cable against the platform, for straight cables and for the polylines through the
+    lumped masses; the sagging cables are not straight, so the two differ."""
+    results, out = runs
+    found = results["cs"].summary["interference"]
+    assert len(found["pairs"]) == 28 and found["cable_diameter_m"] == [0.005] * 8
+    for geometry in ("straight", "sagging"):
+        entry = found[geometry]
+        for key in ("min_pair_distance_m", "min_pair_clearance_m", "closest_pair", "closest_pair_at_s",
+                    "pair_contact_time_s", "min_platform_distance_m", "min_platform_clearance_m",
+                    "closest_cable_to_platform", "platform_contact_time_s"):
+            assert key in entry, (geometry, key)
+        assert entry["min_pair_distance_m"] >= 0.0
+        assert entry["min_pair_clearance_m"] == pytest.approx(entry["min_pair_distance_m"] - 0.005)
+    assert found["sagging_minus_straight"]["pair_distance_max_abs_m"] > 0.0
+    assert (out / "cs" / "fig_interference.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_the_tension_method_sets_the_feed_forward_tensions(short_trajectory, tmp_path):
+    """The closed form distributes about the middle of [6, 500] N (Pott et al. 2009), the QP from
+    the floor: the planned and the simulated tensions of the closed-form run are far above the QP's."""
+    closed = cablar.run(short_trajectory, mode="cs", out=tmp_path, fmu_dir=fmu_dir(), progress=False,
+                        tension_method="closed-form").summary
+    assert closed["tension_method"] == "closed-form"
+    low, high = closed["feedforward_tension_range_N"]
+    assert 6.0 <= low and high <= 500.0 and low > 50.0
+    assert closed["min_tension_N"] > 50.0 and closed["slack_events"] == 0

@@ -132,6 +132,8 @@ def test_cablar_interrupted_after_results_csv_leaves_nothing(earlier_run, monkey
     monkeypatch.setattr(cablar, "run_open_loop", lambda *a, **k: pd.DataFrame({"time": [0.0, 1.0]}))
     monkeypatch.setattr(cablar, "results_table", lambda raw, trajectory: pd.DataFrame({"time": [0.0, 1.0]}))
     monkeypatch.setattr(cablar, "summarize", lambda *a, **k: {"any_nan": False})
+    monkeypatch.setattr(cablar, "run_interference", lambda *a, **k: None)
+    monkeypatch.setattr(cablar, "interference_summary", lambda *a, **k: {})
     seen = _interrupt_after_first_file(monkeypatch, cablar, "write_figures", "results.csv")
     before = _snapshot(earlier_run)
     assert cli.main(["cablar", "--out", str(earlier_run)]) == 130
