@@ -144,7 +144,7 @@ def test_membership_and_every_method_agree_with_linprog_away_from_the_border(nam
     assume(abs(slack) > AWAY_N)
     orientation = ",".join(repr(float(v)) for v in rpy)
     for method in TENSION_METHODS:
-        config = study.settings(robot, orientation=orientation, wrench=text, method=method)
+        config = study.settings(robot, orientation=orientation, wrench=text, tension_method=method)
         result = study.evaluate(robot, config, position[None])
         assert bool(result.feasible[0]) == (slack > 0.0), (method, slack, result.margin[0])
         found = np.isfinite(result.tension_min_n[0])

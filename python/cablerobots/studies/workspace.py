@@ -124,12 +124,12 @@ def grid_points(lower: np.ndarray, upper: np.ndarray, step_m: float, slices: dic
 
 def settings(robot: CableRobot, *, kind: str = "wrench-feasible", orientation: str | None = None,
              wrench: str | None = None, box: str | None = None, step_m: float = DEFAULT_STEP_M,
-             slices: list[str] | None = None, method: str = DEFAULT_METHOD, interference: bool = False,
+             slices: list[str] | None = None, tension_method: str = DEFAULT_METHOD, interference: bool = False,
              force: bool = False) -> WorkspaceSettings:
     """The study's settings from the command line's text, every problem an :class:`InputError`."""
     if kind not in WORKSPACE_KINDS:
         raise InputError(f"unknown workspace kind {kind!r}: choose one of {', '.join(WORKSPACE_KINDS)}")
-    check_tension_method(method)
+    check_tension_method(tension_method)
     rpy = parse_numbers(orientation, 3, "--orientation (roll,pitch,yaw in deg)")
     rpy = np.zeros(3) if rpy is None else rpy
     if np.any(np.abs(rpy) > 180.0) or abs(rpy[1]) >= 90.0:
@@ -155,7 +155,7 @@ def settings(robot: CableRobot, *, kind: str = "wrench-feasible", orientation: s
         raise InputError(f"the grid has {points:.3g} poses, more than {MAX_GRID_POINTS:.0e}: use a larger "
                          "--step, a --slice or a smaller --box, or --force")
     return WorkspaceSettings(kind=kind, rpy_deg=rpy, external_wrench=external, lower_m=np.asarray(lower, float),
-                             upper_m=np.asarray(upper, float), step_m=float(step_m), slices=cut, method=method,
+                             upper_m=np.asarray(upper, float), step_m=float(step_m), slices=cut, method=tension_method,
                              interference=interference)
 
 
@@ -217,14 +217,15 @@ def _bar(total: int, label: str):
 
 def run(robot: str | Path, *, kind: str = "wrench-feasible", orientation: str | None = None,
         wrench: str | None = None, box: str | None = None, step_m: float = DEFAULT_STEP_M,
-        slices: list[str] | None = None, method: str = DEFAULT_METHOD, interference: bool = False,
+        slices: list[str] | None = None, tension_method: str = DEFAULT_METHOD, interference: bool = False,
         force: bool = False, out: Path | str = "results/workspace", progress: bool = True) -> WorkspaceRun:
-    """The whole study (module docstring)."""
+    """The whole study (module docstring); the arguments are the command line's, as text where it
+    takes text (``orientation="0,0,10"``, ``box``, ``wrench``, ``slices=["x=0.4"]``)."""
     from ..output import prepare_output_dir, study_outputs, write_csv, write_json
 
     the_robot, trajectory = load_robot(robot)
     config = settings(the_robot, kind=kind, orientation=orientation, wrench=wrench, box=box, step_m=step_m,
-                      slices=slices, method=method, interference=interference, force=force)
+                      slices=slices, tension_method=tension_method, interference=interference, force=force)
     out = prepare_output_dir(out)
     grid = position_grid(config.lower_m, config.upper_m, config.step_m, config.slices, max_points=None)
     positions = grid.positions_m
@@ -399,7 +400,7 @@ def format_summary(summary: dict) -> str:
 
 def _command(args: argparse.Namespace) -> int:
     done = run(args.robot, kind=args.kind, orientation=args.orientation, wrench=args.wrench, box=args.box,
-               step_m=args.step, slices=args.slice, method=args.tension_method, interference=args.interference,
+               step_m=args.step, slices=args.slice, tension_method=args.tension_method, interference=args.interference,
                force=args.force, out=args.out)
     print(format_summary(done.summary))
     print(f"wrote {Path(args.out) / 'workspace.csv'}, workspace.png, summary.json")
