@@ -286,7 +286,8 @@ class WorkspaceResult:
         (m,): the limiting cable's upper bound limits (else it would go slack).
     tension_min_n, tension_max_n
         (m,): smallest and largest tension of the distribution method over the required
-        wrenches, N; NaN where it finds none (or ``method`` was None).
+        wrenches, N; NaN where it finds none, outside a wrench-feasible or static workspace
+        (no tensions exist there), or when ``method`` was None.
     method
         The tension distribution method used, or None.
     """
@@ -421,15 +422,18 @@ def evaluate_workspace(
         limiting[part] = np.where(degenerate, -1, found.limiting_cable)
         upper[part] = found.upper_bound & ~degenerate
         if method is not None:
-            low = np.full(a.shape[0], np.inf)
-            high = np.full(a.shape[0], -np.inf)
+            # no tensions exist outside a wrench-feasible or static workspace: only the poses
+            # inside are distributed (the closure workspace says nothing about the weight)
+            rows = np.flatnonzero(~degenerate if kind == "wrench-closure" else feasible[part])
+            low = np.full(rows.size, np.inf)
+            high = np.full(rows.size, -np.inf)
             for k in range(required.shape[1]):
-                tensions = distribute_many(method, a, required[:, k], t_min_n, t_max_n,
+                tensions = distribute_many(method, a[rows], required[rows, k], t_min_n, t_max_n,
                                            raise_infeasible=False).tensions_n
                 low = np.minimum(low, tensions.min(axis=-1))  # NaN propagates: a set needs all
                 high = np.maximum(high, tensions.max(axis=-1))
-            t_low[part] = np.where(degenerate, np.nan, low)
-            t_high[part] = np.where(degenerate, np.nan, high)
+            t_low[start + rows] = low
+            t_high[start + rows] = high
         if progress is not None:
             progress(part.stop, m)
     return WorkspaceResult(
