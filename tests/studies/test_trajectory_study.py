@@ -73,6 +73,11 @@ def test_robot_tracks_its_trajectory_with_tensions_inside_the_bounds(tmp_path, n
     np.testing.assert_allclose(xyz.min(axis=0), waypoints[["x", "y", "z"]].min().to_numpy(), atol=TRACKING_M)
     assert np.linalg.norm(xyz[-1] - waypoints[["x", "y", "z"]].to_numpy()[-1]) < FINAL_M
     assert summary["duration_s"] == pytest.approx(results["time"].iloc[-1])
+    # the interference report of the run: every pair, both geometries, and its figure
+    found = summary["interference"]
+    assert len(found["pairs"]) == n * (n - 1) // 2 and found["samples"] == results["time"].nunique()
+    assert {"straight", "sagging", "sagging_minus_straight"} <= set(found)
+    assert (tmp_path / f"{name}-{mode}" / "fig_interference.png").read_bytes()[:4] == b"\x89PNG"
 
 
 def test_model_exchange_agrees_with_co_simulation_as_the_platform_starts_to_move():
