@@ -19,6 +19,7 @@ from scipy.optimize import linprog
 from scipy.spatial.transform import Rotation
 
 from cablerobots import tables
+from cablerobots.cli import main
 from cablerobots.robot.geometry import GRAVITY_M_S2, NOMINAL_PLANE_X_M
 from cablerobots.robot.robot_file import read_robot
 from cablerobots.robot.tension_methods import COMPLETE_METHODS, TENSION_METHODS
@@ -194,3 +195,15 @@ def test_a_three_dimensional_map_and_its_volume(tmp_path):
     assert summary["volume_m3"] == pytest.approx(summary["points_inside"] * 0.5**3)
     assert summary["trajectory"]["waypoints_inside"] == summary["trajectory"]["waypoints"]
     assert (tmp_path / "workspace.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_the_command_line_writes_its_three_files(tmp_path, capsys):
+    """``cablerobots workspace`` with a slice and a tilt: exit 0, the files, the summary's settings."""
+    code = main(["workspace", "--robot", "IPAnema2", "--slice", "z=3", "--step", "0.5", "--orientation", "0,0,10",
+                 "--tension-method", "qp", "--out", str(tmp_path)])
+    assert code == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["summary.json", "workspace.csv", "workspace.png"]
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["slices_m"] == {"z": 3.0} and summary["dimensions"] == 2
+    assert summary["orientation_rpy_deg"] == [0.0, 0.0, 10.0] and summary["tension_method"] == "qp"
+    assert "inside" in capsys.readouterr().out
