@@ -224,12 +224,15 @@ def position_grid(
     upper_m: ArrayLike,
     step_m: float,
     fixed_m: Mapping[str, float] | None = None,
+    *,
+    max_points: int | None = 50_000_000,
 ) -> PoseGrid:
     """Positions on a grid of spacing ``step_m`` over the box [lower, upper], with some axes
     held at a value (a slice: ``fixed_m={"x": 0.4}`` gives the y-z plane at x = 0.4 m).
 
     Each free axis runs from lower to upper in steps of ``step_m`` (upper included when it
-    falls on the grid, to 1e-9 of a step).
+    falls on the grid, to 1e-9 of a step). More than ``max_points`` poses are refused (None:
+    no limit; the caller has checked).
     """
     lower = np.asarray(lower_m, dtype=float)
     upper = np.asarray(upper_m, dtype=float)
@@ -253,8 +256,8 @@ def position_grid(
         else:
             count = int(np.floor((upper[k] - lower[k]) / step_m + 1e-9)) + 1
             axes.append(lower[k] + step_m * np.arange(count))
-    if np.prod([axis.size for axis in axes]) > 50_000_000:
-        raise InputError("the grid has more than 5e7 points: use a larger step or a slice")
+    if max_points is not None and np.prod([axis.size for axis in axes]) > max_points:
+        raise InputError(f"the grid has more than {max_points:.0e} points: use a larger step or a slice")
     mesh = np.meshgrid(*axes, indexing="ij")
     return PoseGrid(axes=tuple(axes), positions_m=np.stack([g.ravel() for g in mesh], axis=-1))
 
@@ -283,7 +286,8 @@ class WorkspaceResult:
         (m,): the limiting cable's upper bound limits (else it would go slack).
     tension_min_n, tension_max_n
         (m,): smallest and largest tension of the distribution method over the required
-        wrenches, N; NaN where it finds none (or ``method`` was None).
+        wrenches, N; NaN where it finds none, outside a wrench-feasible or static workspace
+        (no tensions exist there), or when ``method`` was None.
     method
         The tension distribution method used, or None.
     """
@@ -418,15 +422,18 @@ def evaluate_workspace(
         limiting[part] = np.where(degenerate, -1, found.limiting_cable)
         upper[part] = found.upper_bound & ~degenerate
         if method is not None:
-            low = np.full(a.shape[0], np.inf)
-            high = np.full(a.shape[0], -np.inf)
+            # no tensions exist outside a wrench-feasible or static workspace: only the poses
+            # inside are distributed (the closure workspace says nothing about the weight)
+            rows = np.flatnonzero(~degenerate if kind == "wrench-closure" else feasible[part])
+            low = np.full(rows.size, np.inf)
+            high = np.full(rows.size, -np.inf)
             for k in range(required.shape[1]):
-                tensions = distribute_many(method, a, required[:, k], t_min_n, t_max_n,
+                tensions = distribute_many(method, a[rows], required[rows, k], t_min_n, t_max_n,
                                            raise_infeasible=False).tensions_n
                 low = np.minimum(low, tensions.min(axis=-1))  # NaN propagates: a set needs all
                 high = np.maximum(high, tensions.max(axis=-1))
-            t_low[part] = np.where(degenerate, np.nan, low)
-            t_high[part] = np.where(degenerate, np.nan, high)
+            t_low[start + rows] = low
+            t_high[start + rows] = high
         if progress is not None:
             progress(part.stop, m)
     return WorkspaceResult(
