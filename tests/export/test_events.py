@@ -17,10 +17,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fmpy.validation import validate_fmu
 
 from cablerobots.export import export_fmu
 from cablerobots.fmu import input_signal, simulate
+from tests.support.fmi_validation import validate_fmu
 from tests.support.numeric import assert_close
 from tests.support.paths import EXTERNAL_DIR
 

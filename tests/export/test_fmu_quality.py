@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Model
-from fmpy.validation import validate_fmu
 
 from cablerobots.errors import SimulationError
+from tests.support.fmi_validation import validate_fmu
 from tests.support.numeric import assert_close
 
 REPRESENTATIVE = [("Interface", None), ("RCLadder", "RCLadder.Ladder"), ("ScalarFunctions", "ScalarFunctions.Test"),

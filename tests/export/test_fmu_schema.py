@@ -3,12 +3,13 @@ model description attributes importers show: the library version and the generat
 
 from __future__ import annotations
 
+import re
 import zipfile
 from pathlib import Path
 
 import fmpy
 import pytest
-from fmpy.validation import validate_fmu
+from fmpy.validation import validate_fmu as fmpy_validate_fmu
 from lxml import etree
 
 import cablerobots
@@ -16,6 +17,7 @@ from cablerobots.export import ensure_fmu
 from cablerobots.export.description import library_version
 from cablerobots.library import default_library, example_models
 from cablerobots.studies import cablar
+from tests.support.fmi_validation import validate_fmu
 from tests.support.library_fmus import fmu_dir
 
 SCHEMA = Path(fmpy.__file__).parent / "schema" / "fmi2" / "fmi2ModelDescription.xsd"
@@ -74,3 +76,24 @@ def test_schema_check_catches_a_broken_description(schema):
         b'<fmiModelDescription fmiVersion="2.0" modelName="m" guid="{0}"><ModelVariables/>'
         b'<ModelStructure><Outputs><Unknown dependencies="1"/></Outputs></ModelStructure></fmiModelDescription>')
     assert not schema.validate(broken)
+
+
+def test_the_validator_run_per_name_shape_finds_what_fmpys_finds(tmp_path):
+    """tests.support.fmi_validation checks one name of each shape with fmpy's grammar: a name
+    made illegal (a part starting with a digit) among the indexed ones is still found, as fmpy's
+    own validate_fmu finds it, and the untouched FMU is valid for both."""
+    fmu = ensure_fmu(default_library(), "CableRobots.Examples.SagTest", fmu_dir(), backend="builtin")
+    assert validate_fmu(fmu) == [] == fmpy_validate_fmu(str(fmu))
+    broken = tmp_path / fmu.name
+    with zipfile.ZipFile(fmu) as source, zipfile.ZipFile(broken, "w") as target:
+        for item in source.infolist():
+            data = source.read(item)
+            if item.filename == "modelDescription.xml":
+                text = data.decode("utf-8")
+                indexed = re.search(r'name="([^"]*\[[0-9]+\][^"]*)"', text).group(1)
+                text = text.replace(f'name="{indexed}"', f'name="{indexed}.2nd"', 1)
+                data = text.encode("utf-8")
+            target.writestr(item, data)
+    ours, fmpys = validate_fmu(broken), fmpy_validate_fmu(str(broken))
+    assert len(ours) == 1 and f"{indexed}.2nd" in ours[0]
+    assert len(fmpys) == 1 and f"{indexed}.2nd" in fmpys[0]

@@ -6,11 +6,11 @@ import re
 
 import pytest
 from fmpy import read_model_description
-from fmpy.validation import validate_fmu
 
 from cablerobots.export import ensure_fmu
 from cablerobots.library import default_library, example_models
 from cablerobots.studies import regress
+from tests.support.fmi_validation import validate_fmu
 from tests.support.library_fmus import backend, fmu_dir
 
 EXAMPLES = example_models()
