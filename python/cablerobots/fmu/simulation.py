@@ -4,6 +4,7 @@ fmpy's FMI 2.0 event loop, or Co-Simulation with the FMU's own solver through fm
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
+from ctypes import c_double, c_int, c_void_p
 from math import isclose
 from pathlib import Path
 
@@ -25,9 +26,13 @@ from .cvode import CVodeDriver, append_statistics, interrupts_deferred
 from .description import read_description
 from .failures import SolverFailure, is_fmpy_error, simulation_error
 from .inputs import SlopesAhead
-from .instance import LogCollector, open_instance
+from .instance import LogCollector, open_instance, raw_function
 
 MODES = {"me": "ModelExchange", "cs": "CoSimulation"}
+#: The Co-Simulation methods of a builtin FMU (rosenbrock.h: RB_RODAS4 = 0, RB_ROS34PW2 = 1) and
+#: the Jacobian reuse each runs with: ROS34PW2 is a W-method, accurate with a lagged Jacobian
+#: (fmu_wrapper.h: reuse 20 on CABLAR), RODAS4 is not (a fresh one every step).
+CS_SOLVERS = {"rodas4": (0, 0), "ros34pw2": (1, 20)}
 
 
 def simulate(
@@ -42,6 +47,7 @@ def simulate(
     relative_tolerance: float | None = None,
     progress: Callable[[float], None] | None = None,
     jacobian: bool | None = False,
+    cs_solver: str | None = None,
 ) -> pd.DataFrame:
     """Simulate ``fmu`` in ``mode`` 'me' or 'cs'; returns the recorded variables.
 
@@ -52,7 +58,9 @@ def simulate(
     differences, with which the regression references were made; None takes the FMU's exact
     one where the binary exports ``cablerobots_jacobian`` (builtin FMUs; the dense matrix in one
     call: much faster for large models), else the differences; True takes the FMU's exact one in
-    any case (one directional derivative per state without that export). A failure
+    any case (one directional derivative per state without that export). ``cs_solver`` (CS, a
+    builtin FMU: a key of :data:`CS_SOLVERS`) sets the FMU's integration method; None keeps its
+    default (RODAS4). A failure
     raises :class:`SimulationError` naming the FMU's message and the time reached.
     Safe to call from several threads at once.
     """
@@ -72,6 +80,8 @@ def simulate(
         raise InputError(f"stop time must be a number above the start time {start_time:g} s, got {stop_time}")
     if relative_tolerance is None and mode == "me":  # CS: the FMU's own default
         relative_tolerance = float(experiment.tolerance) if experiment and experiment.tolerance else 1e-5
+    if cs_solver is not None and (mode != "cs" or cs_solver not in CS_SOLVERS):
+        raise InputError(f"cs_solver {cs_solver!r} needs mode cs and one of {', '.join(CS_SOLVERS)}")
     if relative_tolerance is not None and not (np.isfinite(relative_tolerance) and 0 < relative_tolerance < 1):
         raise InputError(f"relative tolerance must be in (0, 1), got {relative_tolerance}")
     interval = _output_interval(mode, start_time, stop_time, output_interval)
@@ -84,6 +94,8 @@ def simulate(
                 result = run_model_exchange(running, md, inputs, start_values, start_time, stop_time, output,
                                             interval, relative_tolerance, step_finished, jacobian)
             else:
+                if cs_solver is not None:
+                    _set_cs_solver(fmu, running, cs_solver)
                 interpolate = inputs is not None and bool(md.coSimulation and md.coSimulation.canInterpolateInputs)
                 result = run_co_simulation(running, md, inputs, start_values, stop_time, output, interval,
                                            relative_tolerance, step_finished, interpolate)
@@ -98,6 +110,18 @@ def simulate(
                 raise  # a bug, not a failing FMU: keep its traceback
             raise simulation_error(fmu, mode, log.messages, err, running.time_reached) from None
     return pd.DataFrame({name: np.asarray(result[name], dtype=float) for name in result.dtype.names})
+
+
+def _set_cs_solver(fmu: Path, slave, name: str) -> None:
+    """The integration method of an instantiated builtin Co-Simulation FMU (cablerobots_solver_method)."""
+    method, jac_reuse = CS_SOLVERS[name]
+    try:
+        function = raw_function(slave, "cablerobots_solver_method", [c_void_p, c_int, c_int, c_double])
+    except (AttributeError, OSError):
+        raise InputError(f"{fmu.name} has no cablerobots_solver_method (not a builtin FMU): cs_solver {name!r} "
+                         "cannot be set") from None
+    if function(slave.component, method, jac_reuse, 0.0) != 0:
+        raise InputError(f"{fmu.name} refused cs_solver {name!r} (method {method})")
 
 
 def _output_interval(mode: str, start: float, stop: float, requested: float | None) -> float | None:

@@ -240,12 +240,14 @@ def piecewise_linear_inputs(time_s: np.ndarray, l_cmd: np.ndarray, l_rate: np.nd
     return at
 
 
-def simulate(model: ReferenceModel, t_out: np.ndarray, rtol: float = 1e-6, atol: float = 1e-9):
-    """BDF over ``t_out`` (first = start); returns the outputs at ``t_out`` and the scipy result."""
-    sol = solve_ivp(model.rhs, (float(t_out[0]), float(t_out[-1])), model.y0, method="BDF", t_eval=t_out,
+def simulate(model: ReferenceModel, t_out: np.ndarray, rtol: float = 1e-6, atol: float = 1e-9,
+             method: str = "BDF"):
+    """scipy's ``method`` (BDF, or Radau) over ``t_out`` (first = start); returns the outputs at
+    ``t_out`` and the scipy result."""
+    sol = solve_ivp(model.rhs, (float(t_out[0]), float(t_out[-1])), model.y0, method=method, t_eval=t_out,
                     rtol=rtol, atol=atol, jac_sparsity=model.sparsity())
     if not sol.success:
-        raise RuntimeError(f"scipy BDF failed: {sol.message}")
+        raise RuntimeError(f"scipy {method} failed: {sol.message}")
     outs = [model.outputs(t, sol.y[:, k]) for k, t in enumerate(sol.t)]
     return {key: np.array([o[key] for o in outs]) for key in outs[0]}, sol
 

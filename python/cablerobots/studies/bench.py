@@ -436,9 +436,37 @@ def format_table(table: pd.DataFrame, headline: dict) -> str:
     return text + "\n" + "\n".join(f"{k}: {v if not isinstance(v, float) else f'{v:.3g}'}" for k, v in keys.items())
 
 
+def run_work_precision(out: Path | str = "results/bench", fmu_dir: Path | str | None = None, quick: bool = False,
+                       robot: str = "cablar") -> dict:
+    """``bench --work-precision``: the diagram (work_precision.png), its points
+    (work_precision.csv) and ``work_precision`` in bench.json (an earlier bench run's other
+    keys kept), all reaching ``out`` together when the run ends."""
+    from ..errors import InputError
+    from ..output import prepare_output_dir, save_figure, study_outputs, write_csv, write_json
+    from . import work_precision
+
+    if robot != "cablar":
+        raise InputError(f"bench --work-precision runs on CABLAR only so far, got --robot {robot}")
+    out, fmu_dir = prepare_output_dir(out), resolve_fmu_dir(fmu_dir)
+    earlier = out / "bench.json"
+    bench = json.loads(earlier.read_text()) if earlier.is_file() else {}
+    with study_outputs(out) as stage:
+        table = work_precision.run(stage / "work", fmu_dir, quick)
+        section = work_precision.summary(table)
+        write_csv(table, stage / "work_precision.csv")
+        save_figure(work_precision.figure(table), stage / "work_precision.png")
+        write_json({**bench, "work_precision": section}, stage / "bench.json")
+    return section
+
+
 def _command(args: argparse.Namespace) -> int:
     from .index_page import refresh_index
 
+    if args.work_precision:
+        section = run_work_precision(args.out, args.fmus, args.quick, args.robot)
+        print(json.dumps({k: section[k] for k in ("loosest_rtol_meeting_accuracy", "at_accuracy")}, indent=1))
+        print(f"wrote {Path(args.out) / 'work_precision.png'}, work_precision.csv, bench.json (work_precision)")
+        return 0
     table, headline = run(args.out, args.fmus, args.repeat, args.case, args.quick)
     print(format_table(table, headline))
     print(f"wrote {Path(args.out) / 'bench.csv'}, bench.json, bench.png")
@@ -456,4 +484,7 @@ def add_command(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--quick", action="store_true", help="short horizons and a small nElm sweep (CI)")
     p.add_argument("--case", action="append", choices=list(CASES) + [f"sag_nelm_{n}" for n in (1, 2, 5, 10, 20, 50)],
                    help="only this case (repeatable)")
+    p.add_argument("--work-precision", action="store_true",
+                   help="CPU time against the error reached, per solver and tolerance (work_precision.png)")
+    p.add_argument("--robot", default="cablar", help="the robot of --work-precision (CABLAR only so far)")
     p.set_defaults(func=_command)

@@ -100,13 +100,16 @@ def _start_values(trajectory: Trajectory) -> dict[str, float]:
 
 def run_open_loop(fmu: Path, trajectory: Trajectory, commands, mode: str, progress: bool = True,
                   stop_time: float | None = None, relative_tolerance: float = 1e-6,
-                  start_values: Mapping[str, float] | None = None, record: Sequence[str] = ()) -> pd.DataFrame:
+                  start_values: Mapping[str, float] | None = None, record: Sequence[str] = (),
+                  cs_solver: str | None = None) -> pd.DataFrame:
     """ME or CS with the feed-forward commands as the input signal (to ``stop_time``, by default
     the end of the trajectory); ``start_values`` are set over the trajectory's start pose (a
-    sweep's parameters: E, dAxial, ...); ``record`` names variables to record beside the outputs."""
+    sweep's parameters: E, dAxial, ...); ``record`` names variables to record beside the outputs;
+    ``cs_solver`` as in :func:`cablerobots.fmu.simulate`."""
     start = {**_start_values(trajectory), **dict(start_values or {})}
     return study.run_open_loop(fmu, trajectory, commands, mode, start, progress=progress, label="CABLAR",
-                               stop_time=stop_time, relative_tolerance=relative_tolerance, record=record)
+                               stop_time=stop_time, relative_tolerance=relative_tolerance, record=record,
+                               cs_solver=cs_solver)
 
 
 def run_cosim(fmu: Path, trajectory: Trajectory, commands, progress: bool = True,

@@ -176,10 +176,11 @@ def progress_bar(total_s: float, label: str):
 
 def run_open_loop(fmu: Path, trajectory: Trajectory, commands, mode: str, start_values: Mapping[str, float],
                   *, progress: bool = True, label: str = "robot", stop_time: float | None = None,
-                  relative_tolerance: float = 1e-6, record: Sequence[str] = ()) -> pd.DataFrame:
+                  relative_tolerance: float = 1e-6, record: Sequence[str] = (),
+                  cs_solver: str | None = None) -> pd.DataFrame:
     """ME or CS with the feed-forward commands as the input signal (to ``stop_time``, by default
     the end of the trajectory); ``record`` names variables to record beside the outputs (the
-    animation's lumped masses)."""
+    animation's lumped masses); ``cs_solver`` as in :func:`cablerobots.fmu.simulate`."""
     from ..fmu.inputs import input_signal  # fmpy is heavy (~0.4 s) and the CLI imports every study
     from ..fmu.simulation import simulate
 
@@ -193,7 +194,7 @@ def run_open_loop(fmu: Path, trajectory: Trajectory, commands, mode: str, start_
     try:
         return simulate(fmu, mode, stop_time=stop, start_values=dict(start_values), inputs=signal,
                         outputs=output_names(n) + list(record), output_interval=OUTPUT_INTERVAL_S,
-                        relative_tolerance=relative_tolerance, progress=update,
+                        relative_tolerance=relative_tolerance, progress=update, cs_solver=cs_solver,
                         jacobian=None)  # ME: the FMU's dense Jacobian where exported
     finally:
         if bar is not None:
