@@ -7,9 +7,11 @@ import ctypes
 import json
 
 import numpy as np
+import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
+from cablerobots.errors import InputError
 from cablerobots.fmu import simulate
 
 
@@ -83,3 +85,26 @@ def test_w_method_through_the_fmu(models):
     assert w_counts[4] == w_counts[1] and w_counts[5] == w_counts[0]  # fresh J and LU every step
     assert w_counts[3] < 6 * w_counts[0]  # fewer than RODAS4's 6 evaluations per step
     assert counts[4] <= counts[1] / 40 + 1 and counts[5] < w_counts[5]
+
+
+def test_simulate_chooses_the_cs_method(models, tmp_path, monkeypatch):
+    # simulate(cs_solver=...): the method and reuse reach the FMU's solver (its counters say
+    # method 1, reuse 20), and both methods land on the closed form x = cos t + 2 exp(-1e4 t)
+    fmu = models.fmu("StiffLinear")
+    stats = tmp_path / "stats.jsonl"
+    monkeypatch.setenv("CABLEROBOTS_SOLVER_STATS", str(stats))
+    finals = {}
+    for name in ("rodas4", "ros34pw2"):
+        result = simulate(fmu, "cs", stop_time=1.0, output_interval=0.1, relative_tolerance=1e-8, cs_solver=name)
+        finals[name] = result["x"].iloc[-1]
+    first, second = (json.loads(line) for line in stats.read_text().strip().splitlines()[-2:])
+    assert (first["method"], first["jac_reuse"]) == (0, 0) and (second["method"], second["jac_reuse"]) == (1, 20)
+    for value in finals.values():
+        assert abs(value - (np.cos(1.0) + 2.0 * np.exp(-1e4))) < 1e-6
+
+
+def test_simulate_refuses_an_unknown_cs_method(models):
+    with pytest.raises(InputError, match="cs_solver 'rk4'"):
+        simulate(models.fmu("StiffLinear"), "cs", stop_time=0.1, cs_solver="rk4")
+    with pytest.raises(InputError, match="needs mode cs"):
+        simulate(models.fmu("StiffLinear"), "me", stop_time=0.1, cs_solver="rodas4")

@@ -229,11 +229,14 @@ def _in_subprocess(name: str, fmu_dir: Path, work: Path, options: dict) -> dict:
     code = ("import json, sys; from pathlib import Path; from cablerobots.studies.bench import _case; "
             f"print(json.dumps(_case({name!r}, Path({str(fmu_dir)!r}), Path({str(work)!r}), "
             f"json.loads({json.dumps(options)!r}))))")
+    started = time.perf_counter()
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     if done.returncode != 0:
         lines = [ln for ln in done.stderr.strip().splitlines() if ln.strip()]
         raise CaseFailed(f"benchmark {name} failed: {lines[-1] if lines else 'no output'}")
-    return json.loads(done.stdout.strip().splitlines()[-1])
+    # the timed window is the simulation (or export) call; the whole process adds the imports,
+    # the FMU's extraction and loading and the feed-forward
+    return {**json.loads(done.stdout.strip().splitlines()[-1]), "whole_process_wall_s": time.perf_counter() - started}
 
 
 class CaseFailed(RuntimeError):
@@ -257,13 +260,34 @@ def _scaling_exponent(table: pd.DataFrame, column: str = "median_wall_s") -> flo
                             np.log(rows[column] / rows["simulated_s"]), 1)[0])
 
 
-def summary(table: pd.DataFrame, quick: bool) -> dict:
-    """The top-level keys of bench.json (None where the case was not run)."""
+def _error_at_accuracy(work_precision: dict | None) -> dict | None:
+    """The error the CS study tolerance reaches (the RODAS4 point of the work-precision diagram at
+    it, paper rule), None without that run. The series rule and the 1 kHz loop have no reference
+    run of their own: their errors are not measured (None)."""
+    from .trajectory import STUDY_RELATIVE_TOLERANCE
+
+    if not work_precision:
+        return None
+    points = [p for p in work_precision.get("points", [])
+              if p["solver"] == "cs_rodas4" and abs(p["rtol"] - STUDY_RELATIVE_TOLERANCE) < 1e-15]
+    if not points:
+        return None
+    point = points[0]
+    return {"cs": {"rtol": STUDY_RELATIVE_TOLERANCE, "horizon_s": point["simulated_s"],
+                   **{k: point[f"error_{k}"] for k in ("position_mm", "orientation_deg", "tension_n")}},
+            "cs_series": None, "cosim_1khz": None, "accuracy_needed": work_precision.get("accuracy_needed")}
+
+
+def summary(table: pd.DataFrame, quick: bool, work_precision: dict | None = None) -> dict:
+    """The top-level keys of bench.json (None where the case was not run); ``work_precision``:
+    the section of a ``--work-precision`` run, for the error at the study tolerance."""
+    from .trajectory import STUDY_RELATIVE_TOLERANCE
+
     by = {row["case"]: row for row in table.to_dict("records")}
 
-    def rtf(case: str) -> float | None:
+    def rtf(case: str, column: str = "median_wall_s") -> float | None:
         row = by.get(case)
-        return None if row is None else float(row["simulated_s"] / row["median_wall_s"])
+        return None if row is None or pd.isna(row.get(column)) else float(row["simulated_s"] / row[column])
 
     export = by.get("export_cablar") or by.get("export_sag")
     build = None
@@ -279,6 +303,16 @@ def summary(table: pd.DataFrame, quick: bool) -> dict:
         "real_time_factor_cs_series": rtf("cablar_cs_series"),
         "real_time_factor_me": rtf("cablar_me"),
         "real_time_factor_cosim_1khz": rtf("cosim_1khz"),
+        # the cases run at the studies' tolerance, the loosest meeting the accuracy a study needs
+        # (work_precision.ACCURACY, from the work-precision diagram)
+        "study_relative_tolerance": STUDY_RELATIVE_TOLERANCE,
+        "real_time_factor_cs_at_accuracy": rtf("cablar_cs"),
+        "real_time_factor_cs_series_at_accuracy": rtf("cablar_cs_series"),
+        "error_at_accuracy": _error_at_accuracy(work_precision),
+        "real_time_factors_cpu": {case: rtf(case, "median_cpu_s") for case in
+                                  ("cablar_cs", "cablar_cs_series", "cablar_me", "cosim_1khz")},
+        "whole_process_wall_s": {case: float(row["median_whole_process_wall_s"]) for case, row in by.items()
+                                 if not pd.isna(row.get("median_whole_process_wall_s", np.nan))},
         "build_time_s": build,
         "speedup_vs_scipy": None if scipy_row is None else float(scipy_row["speedup_vs_scipy"]),
         "scipy_cross_check": None if scipy_row is None or "agrees_with_fmu" not in scipy_row else {
@@ -303,27 +337,36 @@ def _int_or_none(value) -> int | None:
 
 
 def _table(rows: list[dict]) -> pd.DataFrame:
-    """The bench table of the finished cases, with the ratios within each group."""
+    """The bench table of the finished cases, with the ratios within each group: of the wall
+    time per simulated second where the case simulates (its horizons differ within a group:
+    70 s of CS beside 10 s of ME), else of the wall time."""
     table = pd.DataFrame(rows)
     if table.empty:
         return table
-    fastest = table.groupby("group")["median_wall_s"].transform("min")
-    table["ratio_to_fastest_in_group"] = table["median_wall_s"] / fastest
+    cost = table["median_wall_s"]
     if "simulated_s" in table:
         table["real_time_factor"] = table["simulated_s"] / table["median_wall_s"]
+        table["wall_s_per_simulated_s"] = table["median_wall_s"] / table["simulated_s"]
+        cost = table["wall_s_per_simulated_s"].fillna(table["median_wall_s"])
+        if "median_cpu_s" in table:
+            table["real_time_factor_cpu"] = table["simulated_s"] / table["median_cpu_s"]
+    table["ratio_to_fastest_in_group"] = cost / cost.groupby(table["group"]).transform("min")
     return table
 
 
-def _write(out: Path, table: pd.DataFrame, quick: bool, planned: list[str], failed: dict[str, str]) -> dict:
-    """bench.csv and bench.json of the cases finished so far (each written atomically)."""
+def _write(out: Path, table: pd.DataFrame, quick: bool, planned: list[str], failed: dict[str, str],
+           work_precision: dict | None = None) -> dict:
+    """bench.csv and bench.json of the cases finished so far (each written atomically); the
+    ``work_precision`` section of an earlier ``--work-precision`` run is kept."""
     from ..output import write_csv, write_json
 
     done = [] if table.empty else list(table["case"])
     pending = [c for c in planned if c not in done and c not in failed]
-    headline = summary(table, quick)
+    headline = summary(table, quick, work_precision)
     write_csv(table, out / "bench.csv")
+    kept = {} if work_precision is None else {"work_precision": work_precision}
     write_json({**headline, "complete": not pending and not failed, "cases_planned": planned,
-                "cases_pending": pending, "cases_failed": failed, "cases": table.to_dict("records")},
+                "cases_pending": pending, "cases_failed": failed, "cases": table.to_dict("records"), **kept},
                out / "bench.json")
     return headline
 
@@ -348,16 +391,26 @@ def run(out: Path | str = "results/bench", fmu_dir: Path | str | None = None, re
             names.remove("export_sag")
         cases = names + [f"sag_nelm_{n}" for n in options["nelm"]]
     planned = list(cases)
+    earlier = _earlier_work_precision(out)
     with study_outputs(out) as stage:
-        failed, table = _run_cases(stage, fmu_dir, planned, repeat, options, quick)
+        failed, table = _run_cases(stage, fmu_dir, planned, repeat, options, quick, earlier)
     if failed:
         raise SimulationError(f"{len(failed)} of {len(planned)} benchmark cases failed ({'; '.join(failed.values())}); "
                               f"the other cases are in {out / 'bench.json'} (complete: false)")
-    return table, summary(table, quick)
+    return table, summary(table, quick, earlier)
+
+
+def _earlier_work_precision(out: Path) -> dict | None:
+    """The ``work_precision`` section of ``out/bench.json`` (a ``--work-precision`` run), if any."""
+    path = out / "bench.json"
+    try:
+        return json.loads(path.read_text()).get("work_precision") if path.is_file() else None
+    except (OSError, ValueError):
+        return None
 
 
 def _run_cases(out: Path, fmu_dir: Path, planned: list[str], repeat: int, options: dict,
-               quick: bool) -> tuple[dict[str, str], pd.DataFrame]:
+               quick: bool, work_precision: dict | None = None) -> tuple[dict[str, str], pd.DataFrame]:
     """The cases one after the other, bench.csv and bench.json rewritten in ``out`` after each,
     bench.png at the end: the failed cases (name: reason) and the table of the others."""
     from ..output import save_figure
@@ -366,7 +419,7 @@ def _run_cases(out: Path, fmu_dir: Path, planned: list[str], repeat: int, option
     rows: list[dict] = []
     failed: dict[str, str] = {}
     table = _table(rows)
-    _write(out, table, quick, planned, failed)  # an empty, incomplete bench.json from the start
+    _write(out, table, quick, planned, failed, work_precision)  # an empty, incomplete bench.json from the start
     for name in planned:
         group, description = _describe(name)
         times = 1 if name.startswith("export_") or name == "scipy_reference" else repeat
@@ -378,7 +431,7 @@ def _run_cases(out: Path, fmu_dir: Path, planned: list[str], repeat: int, option
         except CaseFailed as err:
             print(str(err), file=sys.stderr, flush=True)
             failed[name] = str(err)
-            _write(out, table, quick, planned, failed)
+            _write(out, table, quick, planned, failed, work_precision)
             continue
         walls = [m["wall_s"] for m in measured]
         row = {"case": name, "group": group, "description": description, "repeats": times,
@@ -386,10 +439,13 @@ def _run_cases(out: Path, fmu_dir: Path, planned: list[str], repeat: int, option
                "peak_rss_mb": max(m["peak_rss_mb"] for m in measured)}
         if all("cpu_s" in m for m in measured):
             row["median_cpu_s"] = statistics.median(m["cpu_s"] for m in measured)
-        row.update({k: v for k, v in measured[-1].items() if k not in ("wall_s", "cpu_s", "peak_rss_mb")})
+        if all("whole_process_wall_s" in m for m in measured):
+            row["median_whole_process_wall_s"] = statistics.median(m["whole_process_wall_s"] for m in measured)
+        row.update({k: v for k, v in measured[-1].items()
+                    if k not in ("wall_s", "cpu_s", "peak_rss_mb", "whole_process_wall_s")})
         rows.append(row)
         table = _table(rows)
-        _write(out, table, quick, planned, failed)
+        _write(out, table, quick, planned, failed, work_precision)
     if not table.empty:
         save_figure(_figure(table), out / "bench.png")
     return failed, table
@@ -405,15 +461,21 @@ def _figure(table: pd.DataFrame):
     fig, axes = plt.subplots(1, 2 if len(sweep) else 1, figsize=(13 if len(sweep) else 8, 0.5 * len(table) + 2),
                              squeeze=False)
     ax = axes[0, 0]
-    ax.barh(table["case"], table["median_wall_s"], color="tab:blue")
+    per_second = table.get("wall_s_per_simulated_s", pd.Series(np.nan, index=table.index))
+    simulates = per_second.notna()
+    cost = per_second.where(simulates, table["median_wall_s"])
+    ax.barh(table["case"], cost, color=np.where(simulates, "tab:blue", "tab:gray"))
     for y, row in enumerate(table.to_dict("records")):
-        label = f" {row['median_wall_s']:.2f} s (x{row['ratio_to_fastest_in_group']:.1f})"
-        if not pd.isna(row.get("real_time_factor", np.nan)):
-            label += f", {row['real_time_factor']:.1f}x real time"
-        ax.text(row["median_wall_s"], y, label, va="center", fontsize=8)
+        if simulates.iloc[y]:
+            label = (f" {cost.iloc[y]:.3g} s per simulated s (x{row['ratio_to_fastest_in_group']:.1f}),"
+                     f" {row['real_time_factor']:.1f}x real time")
+        else:
+            label = f" {row['median_wall_s']:.2f} s (x{row['ratio_to_fastest_in_group']:.1f})"
+        ax.text(cost.iloc[y], y, label, va="center", fontsize=8)
     ax.set_xscale("log")
     ax.invert_yaxis()
-    ax.set_xlabel("median wall time (s), ratio to the fastest of its group")
+    ax.set_xlabel("median wall time of the timed call: per simulated second (blue; ratios per simulated second "
+                  "within a group) or whole (grey: exports)", fontsize=8)
     if len(sweep):
         ax = axes[0, 1]
         per_second = sweep["median_wall_s"] / sweep["simulated_s"]
@@ -428,11 +490,12 @@ def _figure(table: pd.DataFrame):
 
 
 def format_table(table: pd.DataFrame, headline: dict) -> str:
-    columns = [c for c in ("case", "group", "median_wall_s", "real_time_factor", "ratio_to_fastest_in_group",
+    columns = [c for c in ("case", "group", "median_wall_s", "wall_s_per_simulated_s", "real_time_factor",
+                           "real_time_factor_cpu", "ratio_to_fastest_in_group", "median_whole_process_wall_s",
                            "peak_rss_mb") if c in table]
     with pd.option_context("display.width", 160, "display.max_columns", 12):
         text = table[columns].to_string(index=False, float_format=lambda v: f"{v:.3g}")
-    keys = {k: v for k, v in headline.items() if k not in ("horizons_s", "machine")}
+    keys = {k: v for k, v in headline.items() if k not in ("horizons_s", "machine", "whole_process_wall_s")}
     return text + "\n" + "\n".join(f"{k}: {v if not isinstance(v, float) else f'{v:.3g}'}" for k, v in keys.items())
 
 
@@ -455,6 +518,7 @@ def run_work_precision(out: Path | str = "results/bench", fmu_dir: Path | str | 
         section = work_precision.summary(table)
         write_csv(table, stage / "work_precision.csv")
         save_figure(work_precision.figure(table), stage / "work_precision.png")
+        bench["error_at_accuracy"] = _error_at_accuracy(section)
         write_json({**bench, "work_precision": section}, stage / "bench.json")
     return section
 

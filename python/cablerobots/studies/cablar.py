@@ -99,7 +99,7 @@ def _start_values(trajectory: Trajectory) -> dict[str, float]:
 
 
 def run_open_loop(fmu: Path, trajectory: Trajectory, commands, mode: str, progress: bool = True,
-                  stop_time: float | None = None, relative_tolerance: float = 1e-6,
+                  stop_time: float | None = None, relative_tolerance: float = study.STUDY_RELATIVE_TOLERANCE,
                   start_values: Mapping[str, float] | None = None, record: Sequence[str] = (),
                   cs_solver: str | None = None) -> pd.DataFrame:
     """ME or CS with the feed-forward commands as the input signal (to ``stop_time``, by default

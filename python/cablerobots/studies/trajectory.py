@@ -47,6 +47,10 @@ ROBOT_MODEL = "CableRobots.Robots.CableRobot"
 MODES = ("me", "cs", "cosim")
 FEEDFORWARD_RATE_HZ = 100.0
 OUTPUT_INTERVAL_S = 0.01
+#: The relative tolerance of the studies' runs (CS and ME open loop, the 1 kHz loop): the loosest
+#: of the work-precision diagram (``cablerobots bench --work-precision``) at which CABLAR's RODAS4
+#: run stays within the accuracy a study needs (0.01 mm, 0.001 deg, 0.01 N; docs/benchmarks.md).
+STUDY_RELATIVE_TOLERANCE = 1e-6
 COSIM_STEP_S = 1e-3
 SLACK_TENSION_N = 0.5  # a cable below this tension counts as slack
 POSE = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -176,7 +180,7 @@ def progress_bar(total_s: float, label: str):
 
 def run_open_loop(fmu: Path, trajectory: Trajectory, commands, mode: str, start_values: Mapping[str, float],
                   *, progress: bool = True, label: str = "robot", stop_time: float | None = None,
-                  relative_tolerance: float = 1e-6, record: Sequence[str] = (),
+                  relative_tolerance: float = STUDY_RELATIVE_TOLERANCE, record: Sequence[str] = (),
                   cs_solver: str | None = None) -> pd.DataFrame:
     """ME or CS with the feed-forward commands as the input signal (to ``stop_time``, by default
     the end of the trajectory); ``record`` names variables to record beside the outputs (the
@@ -227,7 +231,8 @@ def run_cosim(fmu: Path, robot: CableRobot, trajectory: Trajectory, commands, st
     rows = []
     bar, update = progress_bar(stop, f"{label} cosim") if progress else (None, None)
     try:
-        with co_simulation(fmu, stop_time=stop, start_values=start_values, relative_tolerance=1e-6) as loop:
+        with co_simulation(fmu, stop_time=stop, start_values=start_values,
+                           relative_tolerance=STUDY_RELATIVE_TOLERANCE) as loop:
             recorded, pose, velocity = (loop.reals(outputs), loop.reals(outputs[:6]),
                                         loop.reals([f"v[{i}]" for i in (1, 2, 3)]))
             lengths, length_rates = loop.inputs(length_inputs), loop.inputs([f"lCmdRate[{i + 1}]" for i in range(n)])
