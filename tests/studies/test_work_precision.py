@@ -11,8 +11,8 @@ import pytest
 
 from cablerobots.cli import main
 from cablerobots.studies import work_precision
-from cablerobots.studies.bench import _error_at_accuracy
-from cablerobots.studies.trajectory import STUDY_RELATIVE_TOLERANCE
+from cablerobots.studies.bench import _error_at_accuracy, summary
+from cablerobots.studies.cablar import study_tolerance
 from cablerobots.studies.work_precision import OUTPUT_COLUMNS, errors, loosest_meeting_accuracy
 
 
@@ -94,8 +94,9 @@ def test_work_precision_run_writes_the_diagram_table_and_bench_json(tmp_path, mo
     assert set(points["solver"]) == set(work_precision.SOLVERS)
     assert (points["cpu_s_per_simulated_s"] == 0.5 / points["simulated_s"]).all()
     assert (out / "work_precision.png").read_bytes()[:4] == b"\x89PNG"
-    if STUDY_RELATIVE_TOLERANCE in work_precision.TOLERANCES:
-        assert bench["error_at_accuracy"]["cs"]["tension_n"] == pytest.approx(500.0 * STUDY_RELATIVE_TOLERANCE)
+    study_rtol = study_tolerance("cs", "paper")
+    assert study_rtol in work_precision.TOLERANCES
+    assert bench["error_at_accuracy"]["cs"]["tension_n"] == pytest.approx(500.0 * study_rtol)
     assert "cs_rodas4" in capsys.readouterr().out
 
 
@@ -108,3 +109,17 @@ def test_work_precision_refuses_another_robot(tmp_path, capsys):
     code = main(["bench", "--work-precision", "--robot", "ipanema2", "--out", str(tmp_path / "b")])
     assert code == 3
     assert "CABLAR only" in capsys.readouterr().err
+
+
+def test_bench_summary_gives_the_real_time_factors_at_the_accuracy():
+    rows = [{"case": "cablar_cs", "median_wall_s": 5.0, "median_cpu_s": 4.0, "simulated_s": 70.0},
+            {"case": "cablar_cs_series", "median_wall_s": 14.0, "simulated_s": 70.0}]
+    section = {"accuracy_needed": work_precision.ACCURACY,
+               "points": [{"solver": "cs_rodas4", "rtol": study_tolerance("cs", "paper"), "simulated_s": 70.0,
+                           "error_position_mm": 4e-4, "error_orientation_deg": 9e-5, "error_tension_n": 8e-3}]}
+    head = summary(pd.DataFrame(rows), quick=False, work_precision=section)
+    assert head["real_time_factor_cs_at_accuracy"] == 14.0 and head["real_time_factors_cpu"]["cablar_cs"] == 17.5
+    assert head["real_time_factor_cs_series_at_accuracy"] is None  # its tolerance misses the accuracy
+    assert head["real_time_factor_cs_series"] == 5.0
+    assert head["error_at_accuracy"]["cs"]["tension_n"] == 8e-3
+    assert head["study_relative_tolerance"]["cs"] == study_tolerance("cs", "paper")

@@ -147,16 +147,17 @@ def _case(name: str, fmu_dir: Path, work: Path, options: dict | None = None) -> 
                          sag_table6_wall_s=time.perf_counter() - t0)
         return {"wall_s": wall, "cpu_s": cpu, "peak_rss_mb": _rss_mb(), **extra}
     elif name in ("cablar_cs", "cablar_cs_series", "cablar_me"):
-        from .cablar import run_open_loop
+        from .cablar import run_open_loop, study_tolerance
 
         rule = StiffnessRule.series if name.endswith("series") else StiffnessRule.paper
         mode = "me" if name == "cablar_me" else "cs"
         horizon = options["me_horizon_s" if mode == "me" else "cs_horizon_s"]
         fmu = cablar_fmu(rule=rule, fmu_dir=fmu_dir)
         trajectory, commands = _cablar_inputs(rule)
+        rtol = study_tolerance(mode, rule)  # the study's own: the loosest meeting the accuracy
         started, cpu = time.perf_counter(), _cpu_s()
-        run_open_loop(fmu, trajectory, commands, mode, progress=False, stop_time=horizon)
-        extra.update(simulated_s=horizon, **_solver_counters(stats))
+        run_open_loop(fmu, trajectory, commands, mode, progress=False, stop_time=horizon, relative_tolerance=rtol)
+        extra.update(simulated_s=horizon, relative_tolerance=rtol, **_solver_counters(stats))
         if name == "cablar_cs":
             extra.update(_model_info(fmu))
     elif name == "cosim_1khz":
@@ -204,7 +205,9 @@ def _scipy_reference(fmu: Path, horizon: float) -> dict:
 
     trajectory, commands = _cablar_inputs("paper")
     t0, c0 = time.perf_counter(), _cpu_s()
-    result = run_open_loop(fmu, trajectory, commands, "cs", progress=False, stop_time=horizon)
+    # both at rtol 1e-6, as the cross-check was made (the study's CS tolerance is looser)
+    result = run_open_loop(fmu, trajectory, commands, "cs", progress=False, stop_time=horizon,
+                           relative_tolerance=1e-6)
     fmu_wall, fmu_cpu = time.perf_counter() - t0, _cpu_s() - c0
     start = _start_values(trajectory)
     rates = np.gradient(commands.commanded_lengths_m, commands.time_s, axis=0)
@@ -264,16 +267,17 @@ def _error_at_accuracy(work_precision: dict | None) -> dict | None:
     """The error the CS study tolerance reaches (the RODAS4 point of the work-precision diagram at
     it, paper rule), None without that run. The series rule and the 1 kHz loop have no reference
     run of their own: their errors are not measured (None)."""
-    from .trajectory import STUDY_RELATIVE_TOLERANCE
+    from .cablar import study_tolerance
 
     if not work_precision:
         return None
+    rtol = study_tolerance("cs", StiffnessRule.paper)
     points = [p for p in work_precision.get("points", [])
-              if p["solver"] == "cs_rodas4" and abs(p["rtol"] - STUDY_RELATIVE_TOLERANCE) < 1e-15]
+              if p["solver"] == "cs_rodas4" and abs(p["rtol"] - rtol) < 1e-15]
     if not points:
         return None
     point = points[0]
-    return {"cs": {"rtol": STUDY_RELATIVE_TOLERANCE, "horizon_s": point["simulated_s"],
+    return {"cs": {"rtol": rtol, "horizon_s": point["simulated_s"],
                    **{k: point[f"error_{k}"] for k in ("position_mm", "orientation_deg", "tension_n")}},
             "cs_series": None, "cosim_1khz": None, "accuracy_needed": work_precision.get("accuracy_needed")}
 
@@ -281,7 +285,7 @@ def _error_at_accuracy(work_precision: dict | None) -> dict | None:
 def summary(table: pd.DataFrame, quick: bool, work_precision: dict | None = None) -> dict:
     """The top-level keys of bench.json (None where the case was not run); ``work_precision``:
     the section of a ``--work-precision`` run, for the error at the study tolerance."""
-    from .trajectory import STUDY_RELATIVE_TOLERANCE
+    from .cablar import study_tolerance
 
     by = {row["case"]: row for row in table.to_dict("records")}
 
@@ -305,9 +309,15 @@ def summary(table: pd.DataFrame, quick: bool, work_precision: dict | None = None
         "real_time_factor_cosim_1khz": rtf("cosim_1khz"),
         # the cases run at the studies' tolerance, the loosest meeting the accuracy a study needs
         # (work_precision.ACCURACY, from the work-precision diagram)
-        "study_relative_tolerance": STUDY_RELATIVE_TOLERANCE,
+        "study_relative_tolerance": {"cs": study_tolerance("cs", "paper"),
+                                     "cs_series": study_tolerance("cs", "series"),
+                                     "me": study_tolerance("me", "paper"),
+                                     "cosim_1khz": study_tolerance("cosim", "paper")},
         "real_time_factor_cs_at_accuracy": rtf("cablar_cs"),
-        "real_time_factor_cs_series_at_accuracy": rtf("cablar_cs_series"),
+        # None: the series rule's study tolerance (1e-6) misses the accuracy (0.49 N, cablar.study_tolerance)
+        "real_time_factor_cs_series_at_accuracy": None,
+        "at_accuracy_note": "cs_series: at its study tolerance 1e-6 the tensions are 0.49 N from an rtol-1e-8 run "
+                            "(needed: 0.01 N), see real_time_factor_cs_series; cosim_1khz: its error not measured",
         "error_at_accuracy": _error_at_accuracy(work_precision),
         "real_time_factors_cpu": {case: rtf(case, "median_cpu_s") for case in
                                   ("cablar_cs", "cablar_cs_series", "cablar_me", "cosim_1khz")},

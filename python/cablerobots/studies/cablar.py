@@ -98,6 +98,21 @@ def _start_values(trajectory: Trajectory) -> dict[str, float]:
     return study.pose_start_values(trajectory)
 
 
+def study_tolerance(mode: str, rule: StiffnessRule | str) -> float:
+    """The relative tolerance of CABLAR's Table 4 runs: the loosest of the work-precision diagram
+    (``cablerobots bench --work-precision``, docs/benchmarks.md) whose run stays within the
+    accuracy a study needs (0.01 mm, 0.001 deg, 0.01 N of an rtol-1e-10 run over the 70 s).
+    CS, paper rule: 3e-6 (8.3e-3 N; 1e-5 gives 0.016 N). ME (CVode): 1e-7 (3.5e-3 N; 1e-6 gives
+    0.062 N). CS, series rule: 1e-6 as before, which does NOT meet it (0.49 N from an rtol-1e-8
+    run: its cables are 36x stiffer; the tolerance that would was not measured). The 1 kHz loop:
+    not measured, the generic default."""
+    if mode == "me":
+        return 1e-7
+    if mode == "cs" and StiffnessRule.of(rule) is StiffnessRule.paper:
+        return 3e-6
+    return study.STUDY_RELATIVE_TOLERANCE
+
+
 def run_open_loop(fmu: Path, trajectory: Trajectory, commands, mode: str, progress: bool = True,
                   stop_time: float | None = None, relative_tolerance: float = study.STUDY_RELATIVE_TOLERANCE,
                   start_values: Mapping[str, float] | None = None, record: Sequence[str] = (),
@@ -214,7 +229,8 @@ def run(trajectory_file: Path | str | None = None, rule: StiffnessRule | str = S
     if mode == "cosim":
         raw = run_cosim(fmu, trajectory, commands, progress, record=record)
     else:
-        raw = run_open_loop(fmu, trajectory, commands, mode, progress, record=record)
+        raw = run_open_loop(fmu, trajectory, commands, mode, progress, record=record,
+                            relative_tolerance=study_tolerance(mode, rule))
     wall = time.perf_counter() - started
     results = results_table(raw, trajectory)
     summary = summarize(results, wall, mode, rule, nelm, fmu)

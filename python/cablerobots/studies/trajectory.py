@@ -47,9 +47,9 @@ ROBOT_MODEL = "CableRobots.Robots.CableRobot"
 MODES = ("me", "cs", "cosim")
 FEEDFORWARD_RATE_HZ = 100.0
 OUTPUT_INTERVAL_S = 0.01
-#: The relative tolerance of the studies' runs (CS and ME open loop, the 1 kHz loop): the loosest
-#: of the work-precision diagram (``cablerobots bench --work-precision``) at which CABLAR's RODAS4
-#: run stays within the accuracy a study needs (0.01 mm, 0.001 deg, 0.01 N; docs/benchmarks.md).
+#: The relative tolerance of a robot's runs where nothing tighter or looser was measured (the
+#: robot files' robots, the 1 kHz loop); CABLAR's open-loop runs take theirs from the
+#: work-precision diagram (:func:`cablerobots.studies.cablar.study_tolerance`).
 STUDY_RELATIVE_TOLERANCE = 1e-6
 COSIM_STEP_S = 1e-3
 SLACK_TENSION_N = 0.5  # a cable below this tension counts as slack
