@@ -53,6 +53,10 @@ ROBOT_MODEL = "CableRobots.Robots.CableRobot"
 MODES = ("me", "cs", "cosim")
 FEEDFORWARD_RATE_HZ = 100.0
 OUTPUT_INTERVAL_S = 0.01
+#: The relative tolerance of a robot's runs where nothing tighter or looser was measured (the
+#: robot files' robots, the 1 kHz loop); CABLAR's open-loop runs take theirs from the
+#: work-precision diagram (:func:`cablerobots.studies.cablar.study_tolerance`).
+STUDY_RELATIVE_TOLERANCE = 1e-6
 COSIM_STEP_S = 1e-3
 SLACK_TENSION_N = 0.5  # a cable below this tension counts as slack
 POSE = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -192,10 +196,11 @@ def progress_bar(total_s: float, label: str):
 
 def run_open_loop(fmu: Path, trajectory: Trajectory, commands, mode: str, start_values: Mapping[str, float],
                   *, progress: bool = True, label: str = "robot", stop_time: float | None = None,
-                  relative_tolerance: float = 1e-6, record: Sequence[str] = ()) -> pd.DataFrame:
+                  relative_tolerance: float = STUDY_RELATIVE_TOLERANCE, record: Sequence[str] = (),
+                  cs_solver: str | None = None) -> pd.DataFrame:
     """ME or CS with the feed-forward commands as the input signal (to ``stop_time``, by default
     the end of the trajectory); ``record`` names variables to record beside the outputs (the
-    animation's lumped masses)."""
+    animation's lumped masses); ``cs_solver`` as in :func:`cablerobots.fmu.simulate`."""
     from ..fmu.inputs import input_signal  # fmpy is heavy (~0.4 s) and the CLI imports every study
     from ..fmu.simulation import simulate
 
@@ -209,7 +214,7 @@ def run_open_loop(fmu: Path, trajectory: Trajectory, commands, mode: str, start_
     try:
         return simulate(fmu, mode, stop_time=stop, start_values=dict(start_values), inputs=signal,
                         outputs=output_names(n) + list(record), output_interval=OUTPUT_INTERVAL_S,
-                        relative_tolerance=relative_tolerance, progress=update,
+                        relative_tolerance=relative_tolerance, progress=update, cs_solver=cs_solver,
                         jacobian=None)  # ME: the FMU's dense Jacobian where exported
     finally:
         if bar is not None:
@@ -242,7 +247,8 @@ def run_cosim(fmu: Path, robot: CableRobot, trajectory: Trajectory, commands, st
     rows = []
     bar, update = progress_bar(stop, f"{label} cosim") if progress else (None, None)
     try:
-        with co_simulation(fmu, stop_time=stop, start_values=start_values, relative_tolerance=1e-6) as loop:
+        with co_simulation(fmu, stop_time=stop, start_values=start_values,
+                           relative_tolerance=STUDY_RELATIVE_TOLERANCE) as loop:
             recorded, pose, velocity = (loop.reals(outputs), loop.reals(outputs[:6]),
                                         loop.reals([f"v[{i}]" for i in (1, 2, 3)]))
             lengths, length_rates = loop.inputs(length_inputs), loop.inputs([f"lCmdRate[{i + 1}]" for i in range(n)])
