@@ -9,7 +9,9 @@
 from __future__ import annotations
 
 import hashlib
+import os
 import re
+import shutil
 import tempfile
 import time
 import zipfile
@@ -27,6 +29,10 @@ from .model import ExportReport
 LibraryArgument = str | Path | Sequence[str | Path]
 
 BACKENDS = ("auto", "builtin", "openmodelica")
+#: A folder of builtin FMUs by GUID (the model, its export options and the digest of everything it
+#: is built from), shared by every output folder: an FMU built once for the tests is copied, not
+#: rebuilt, for ``make demo`` (CI sets it). Unset: no cache.
+FMU_CACHE_ENV = "CABLEROBOTS_FMU_CACHE"
 FMI_TYPES = ("me", "cs", "me_cs")
 
 
@@ -144,7 +150,34 @@ def export_fmu_report(
         fresh = not force or _file_identity(target) != before
         if fresh and target.is_file() and (_guid_of(target) or "") == guid:
             return ExportReport(target, chosen, False)
-        return builtin.export(library, model, target, fmi_type, digest, identifier, modifiers, progress=progress)
+        cached = _fmu_cache(guid)
+        if fresh and cached is not None and (_guid_of(cached) or "") == guid:
+            _copy_atomically(cached, target)
+            return ExportReport(target, chosen, False)
+        report = builtin.export(library, model, target, fmi_type, digest, identifier, modifiers, progress=progress)
+        if cached is not None:
+            _copy_atomically(report.fmu, cached)
+        return report
+
+
+def _fmu_cache(guid: str) -> Path | None:
+    """Where $CABLEROBOTS_FMU_CACHE keeps the FMU of ``guid``, or None without a cache."""
+    folder = os.environ.get(FMU_CACHE_ENV)
+    if not folder:
+        return None
+    Path(folder).mkdir(parents=True, exist_ok=True)
+    return Path(folder) / f"{re.sub(r'[^0-9A-Za-z_-]+', '_', guid)}.fmu"
+
+
+def _copy_atomically(source: Path, target: Path) -> None:
+    """``source`` to ``target`` by a temporary file beside it: a reader never sees half an FMU."""
+    target.parent.mkdir(parents=True, exist_ok=True)
+    partial = target.with_name(f".{target.name}.{os.getpid()}.partial")
+    try:
+        shutil.copyfile(source, partial)
+        os.replace(partial, target)
+    finally:
+        partial.unlink(missing_ok=True)
 
 
 def _file_identity(path: Path) -> tuple | None:
