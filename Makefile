@@ -45,6 +45,7 @@ demo: setup
 
 lint: setup
 	$(BIN)/ruff check python tests
+	$(BIN)/mypy
 
 clean:
 	rm -rf results build fmus/*.fmu
