@@ -50,6 +50,11 @@ def _per_cable(values: ArrayLike, n: int, name: str) -> np.ndarray:
     return _frozen(array, (n,), name)
 
 
+# The cable values of a robot file that leaves them out (per cable, the same for every cable).
+CABLE_DEFAULTS: dict[str, float] = {"m_spec_kg_m": 0.012, "diameter_m": 0.005, "youngs_modulus_pa": 125e9,
+                                    "d_axial_n_s_m": 10.0, "c_rot_n_m_rad": 1.4652, "d_rot_n_m_s_rad": 0.01}
+
+
 @dataclass(frozen=True)
 class CableProperties:
     """The cables of a robot (``[cable]`` of a robot file), one value per cable.
@@ -69,12 +74,13 @@ class CableProperties:
     n_cables: int
     n_elm: int = 5
     stiffness_rule: StiffnessRule = StiffnessRule.paper
-    m_spec_kg_m: ArrayLike = 0.012
-    diameter_m: ArrayLike = 0.005
-    youngs_modulus_pa: ArrayLike = 125e9
-    d_axial_n_s_m: ArrayLike = 10.0
-    c_rot_n_m_rad: ArrayLike = 1.4652
-    d_rot_n_m_s_rad: ArrayLike = 0.01
+    # given as numbers or n numbers, stored as read-only (n,) arrays (__post_init__)
+    m_spec_kg_m: np.ndarray = field(default_factory=lambda: np.array(CABLE_DEFAULTS["m_spec_kg_m"]))
+    diameter_m: np.ndarray = field(default_factory=lambda: np.array(CABLE_DEFAULTS["diameter_m"]))
+    youngs_modulus_pa: np.ndarray = field(default_factory=lambda: np.array(CABLE_DEFAULTS["youngs_modulus_pa"]))
+    d_axial_n_s_m: np.ndarray = field(default_factory=lambda: np.array(CABLE_DEFAULTS["d_axial_n_s_m"]))
+    c_rot_n_m_rad: np.ndarray = field(default_factory=lambda: np.array(CABLE_DEFAULTS["c_rot_n_m_rad"]))
+    d_rot_n_m_s_rad: np.ndarray = field(default_factory=lambda: np.array(CABLE_DEFAULTS["d_rot_n_m_s_rad"]))
 
     def __post_init__(self) -> None:
         n = self.n_cables
@@ -121,7 +127,7 @@ class CableRobot:
     home_position_m, home_rpy_deg
         The start pose: the platform frame's origin (world frame, m) and roll, pitch, yaw (deg).
     cable
-        :class:`CableProperties` of the n cables.
+        :class:`CableProperties` of the n cables (``CableProperties(n)``: the defaults).
     tension_min_n, tension_max_n
         Tension bounds, N, 0 <= min < max.
     gravity_m_s2
@@ -130,18 +136,19 @@ class CableRobot:
         Where the numbers come from (free text, ``source`` of the file).
     """
 
+    # the arrays may be given as any array-like; they are stored as read-only float arrays (__post_init__)
     name: str
-    anchors_m: ArrayLike
-    attachments_m: ArrayLike
+    anchors_m: np.ndarray
+    attachments_m: np.ndarray
     mass_kg: float
-    inertia_kg_m2: ArrayLike
-    centre_of_mass_m: ArrayLike = (0.0, 0.0, 0.0)
-    home_position_m: ArrayLike = (0.0, 0.0, 0.0)
-    home_rpy_deg: ArrayLike = (0.0, 0.0, 0.0)
-    cable: CableProperties | None = None
+    inertia_kg_m2: np.ndarray
+    cable: CableProperties
+    centre_of_mass_m: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    home_position_m: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    home_rpy_deg: np.ndarray = field(default_factory=lambda: np.zeros(3))
     tension_min_n: float = 6.0
     tension_max_n: float = 500.0
-    gravity_m_s2: ArrayLike = field(default_factory=lambda: np.array(GRAVITY_M_S2))
+    gravity_m_s2: np.ndarray = field(default_factory=lambda: np.array(GRAVITY_M_S2))
     source: str = ""
 
     def __post_init__(self) -> None:
@@ -159,10 +166,8 @@ class CableRobot:
         set_field(self, "inertia_kg_m2", _frozen(self.inertia_kg_m2, (3, 3), "platform inertia"))
         for name in ("centre_of_mass_m", "home_position_m", "home_rpy_deg", "gravity_m_s2"):
             set_field(self, name, _frozen(getattr(self, name), (3,), name))
-        cable = CableProperties(n) if self.cable is None else self.cable
-        if cable.n_cables != n:
-            raise InputError(f"cable properties for {cable.n_cables} cables, the robot has {n}")
-        set_field(self, "cable", cable)
+        if self.cable.n_cables != n:
+            raise InputError(f"cable properties for {self.cable.n_cables} cables, the robot has {n}")
         low, high = float(self.tension_min_n), float(self.tension_max_n)
         if not (np.isfinite(low) and np.isfinite(high) and 0.0 <= low < high):
             raise InputError(f"tension bounds must satisfy 0 <= min < max, got min {low:g} N, max {high:g} N")

@@ -123,6 +123,8 @@ class ReferenceModel:
         """Node forces of every cable (pulley, masses, platform end) and the tensions."""
         n = self.n_elm
         x, v, r, vel, q, w = self._split(y)
+        if self.inputs is None:
+            raise ValueError("ReferenceModel needs inputs (the commanded lengths and rates) to be integrated")
         l_cmd, l_rate = self.inputs(t)
         rot = _rotation(q)
         attach = r + self.points @ rot.T

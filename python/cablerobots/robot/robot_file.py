@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from cablerobots.errors import InputError
-from cablerobots.robot.cable_robot import CableProperties, CableRobot
+from cablerobots.robot.cable_robot import CABLE_DEFAULTS, CableProperties, CableRobot
 from cablerobots.robot.geometry import rotation_from_rpy_deg
 from cablerobots.robot.kinematics import inverse_kinematics
 from cablerobots.robot.tension import solve_tensions
@@ -271,13 +271,13 @@ class _Reader:
         return np.array([[self._as_number(v, table, name, f"row {i + 1}: ") for v in row]
                          for i, row in enumerate(value)])
 
-    def per_cable(self, name: str, n: int, default: float) -> np.ndarray | float:
+    def per_cable(self, name: str, n: int, default: float) -> np.ndarray:
         value = self._value("cable", name, default)
         if isinstance(value, list):
             if len(value) != n:
                 raise self._fail("cable", name, f"needs one number for all cables or {n} numbers, got {len(value)}")
             return np.array([self._as_number(v, "cable", name, f"cable {k + 1}: ") for k, v in enumerate(value)])
-        return self._as_number(value, "cable", name)
+        return np.array(self._as_number(value, "cable", name))
 
 
 def _check_inertia(inertia: np.ndarray, where: str) -> None:
@@ -304,8 +304,7 @@ def _cable_properties(reader: _Reader, n: int, where: str) -> CableProperties:
     rule = reader._value("cable", "stiffnessRule", StiffnessRule.paper.name)
     if rule not in STIFFNESS_RULES:
         raise InputError(f"{where}: [cable] stiffnessRule must be one of {', '.join(STIFFNESS_RULES)}, got {rule!r}")
-    defaults = CableProperties.__dataclass_fields__
-    values = {field: reader.per_cable(key, n, defaults[field].default) for key, field in _CABLE_FIELDS.items()}
+    values = {field: reader.per_cable(key, n, CABLE_DEFAULTS[field]) for key, field in _CABLE_FIELDS.items()}
     try:
         return CableProperties(n, n_elm=n_elm, stiffness_rule=StiffnessRule.of(rule), **values)
     except InputError as exc:

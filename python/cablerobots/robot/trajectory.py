@@ -355,7 +355,7 @@ class Trajectory:
     # ------------------------------------------------------------------ constructors
     @classmethod
     def from_table4(
-        cls, x_offset_m: float = NOMINAL_PLANE_X_M, **timing: float | None
+        cls, x_offset_m: float = NOMINAL_PLANE_X_M, **timing: float
     ) -> Trajectory:
         """The 13 points of Table 4 in world coordinates (x = x_offset_m + 0), 70 s by default.
 
@@ -367,7 +367,7 @@ class Trajectory:
 
     @classmethod
     def from_csv(
-        cls, path: str | Path, x_offset_m: float = NOMINAL_PLANE_X_M, **timing: float | None
+        cls, path: str | Path, x_offset_m: float = NOMINAL_PLANE_X_M, **timing: float
     ) -> Trajectory:
         """A trajectory from a user CSV (format in the module docstring).
 
@@ -391,7 +391,7 @@ class Trajectory:
         return cls(shifted, **timing)
 
 
-def angle_problem(rpy_deg: Sequence[float]) -> str | None:
+def angle_problem(rpy_deg: Sequence[float] | np.ndarray) -> str | None:
     """Why roll, pitch, yaw (deg) are out of range, or None: roll and yaw within +-180 deg,
     pitch strictly within +-90 deg (at +-90 roll and yaw are not defined)."""
     roll, pitch, yaw = (float(a) for a in rpy_deg)
@@ -449,10 +449,11 @@ def read_waypoints_csv(path: str | Path) -> list[Waypoint]:
         if len(row) != len(header):
             raise InputError(f"{where}: {len(row)} fields, the header has {len(header)}")
         cells = {name: cell.strip() for name, cell in zip(header, row)}
-        position = tuple(_parse_number(cells[c], where, c) for c in _POSITION_COLUMNS)
-        angles = tuple(
+        x, y, z = (_parse_number(cells[c], where, c) for c in _POSITION_COLUMNS)
+        roll, pitch, yaw = (
             _parse_number(cells[c], where, c) if c in cells else 0.0 for c in _ANGLE_COLUMNS
         )
+        position, angles = (x, y, z), (roll, pitch, yaw)
         problem = angle_problem(angles)
         if problem:
             raise InputError(f"{where}: {problem}")

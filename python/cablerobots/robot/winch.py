@@ -51,9 +51,9 @@ def _axial_rigidity(
     """factor·E·A, N (a number, or one per cable for per-cable E and A)."""
     modulus, area = np.asarray(youngs_modulus_pa, dtype=float), np.asarray(area_m2, dtype=float)
     if not (np.all(np.isfinite(modulus)) and np.all(modulus > 0.0)):
-        raise InputError(f"Young's modulus must be > 0 Pa, got {youngs_modulus_pa}")
+        raise InputError(f"Young's modulus must be > 0 Pa, got {modulus}")
     if not (np.all(np.isfinite(area)) and np.all(area > 0.0)):
-        raise InputError(f"cable cross-section must be > 0 m2, got {area_m2}")
+        raise InputError(f"cable cross-section must be > 0 m2, got {area}")
     return stiffness_factor(nelm, rule) * modulus * area
 
 
@@ -66,7 +66,8 @@ def _lengths_and_tensions(
         raise InputError("cable lengths must be finite and > 0 m")
     if not (np.all(np.isfinite(tensions)) and np.all(tensions >= 0.0)):
         raise InputError("cable tensions must be finite and >= 0 N (a cable cannot push)")
-    return np.broadcast_arrays(lengths, tensions)
+    lengths, tensions = np.broadcast_arrays(lengths, tensions)
+    return lengths, tensions
 
 
 def effective_stiffness(

@@ -216,7 +216,8 @@ class PoseGrid:
     @property
     def shape(self) -> tuple[int, int, int]:
         """Points along x, y and z."""
-        return tuple(axis.size for axis in self.axes)
+        x, y, z = self.axes
+        return x.size, y.size, z.size
 
 
 def position_grid(
@@ -256,7 +257,7 @@ def position_grid(
     if np.prod([axis.size for axis in axes]) > 50_000_000:
         raise InputError("the grid has more than 5e7 points: use a larger step or a slice")
     mesh = np.meshgrid(*axes, indexing="ij")
-    return PoseGrid(axes=tuple(axes), positions_m=np.stack([g.ravel() for g in mesh], axis=-1))
+    return PoseGrid(axes=(axes[0], axes[1], axes[2]), positions_m=np.stack([g.ravel() for g in mesh], axis=-1))
 
 
 # --------------------------------------------------------------------------------------
