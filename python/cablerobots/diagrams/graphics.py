@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, overload
 
 from ..errors import InputError
 from .reader import Component, Library, ModelicaClass, Name, Record
@@ -126,6 +126,10 @@ def _points(value: Any) -> list[Point]:
             and all(isinstance(v, (int, float)) for v in p)]
 
 
+@overload
+def _color(value: Any, default: tuple[int, int, int]) -> tuple[int, int, int]: ...
+@overload
+def _color(value: Any, default: None) -> tuple[int, int, int] | None: ...
 def _color(value: Any, default: tuple[int, int, int] | None) -> tuple[int, int, int] | None:
     if isinstance(value, list) and len(value) == 3 and all(isinstance(v, (int, float)) for v in value):
         return (int(value[0]), int(value[1]), int(value[2]))
@@ -363,12 +367,12 @@ def _outline(kind: str, item: Record) -> list[Point]:
         r = min(_number(item.get("radius"), 0.0), (xmax - xmin) / 2, (ymax - ymin) / 2)
         if r <= 0:
             return [(xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax)]
-        pts: list[Point] = []
+        corners: list[Point] = []
         for cx, cy, a0 in ((xmax - r, ymin + r, -90), (xmax - r, ymax - r, 0), (xmin + r, ymax - r, 90),
                            (xmin + r, ymin + r, 180)):
-            pts += [(cx + r * math.cos(math.radians(a0 + k * 15)), cy + r * math.sin(math.radians(a0 + k * 15)))
-                    for k in range(7)]
-        return pts
+            corners += [(cx + r * math.cos(math.radians(a0 + k * 15)), cy + r * math.sin(math.radians(a0 + k * 15)))
+                        for k in range(7)]
+        return corners
     cx, cy, rx, ry = (xmin + xmax) / 2, (ymin + ymax) / 2, (xmax - xmin) / 2, (ymax - ymin) / 2
     start, end = _number(item.get("startAngle"), 0.0), _number(item.get("endAngle"), 360.0)
     n = max(8, int(abs(end - start) / 5))

@@ -150,6 +150,14 @@ class _Parser:
         j = self.i + k
         return self.tokens[j] if j < len(self.tokens) else None
 
+    def peek_text(self, k: int = 0) -> str | None:
+        tok = self.peek(k)
+        return None if tok is None else tok.text
+
+    def peek_kind(self, k: int = 0) -> str | None:
+        tok = self.peek(k)
+        return None if tok is None else tok.kind
+
     def at(self, text: str, k: int = 0) -> bool:
         tok = self.peek(k)
         return tok is not None and tok.text == text and tok.kind in ("op", "ident")
@@ -196,7 +204,7 @@ class _Parser:
         if self.at("."):
             self.next()
         parts.append(self.next().text)
-        while self.at(".") and self.peek(1) is not None and self.peek(1).kind == "ident":
+        while self.at(".") and self.peek_kind(1) == "ident":
             self.next()
             parts.append(self.next().text)
         return ".".join(parts)
@@ -204,9 +212,9 @@ class _Parser:
     def strings(self) -> str:
         """A description string, possibly written as "a" + "b"."""
         out = []
-        while self.peek() is not None and self.peek().kind == "string":
+        while self.peek_kind() == "string":
             out.append(_unquote(self.next().text))
-            if self.at("+") and self.peek(1) is not None and self.peek(1).kind == "string":
+            if self.at("+") and self.peek_kind(1) == "string":
                 self.next()
         return "".join(out)
 
@@ -228,11 +236,11 @@ class _Parser:
 
     def class_definition(self, scope: str) -> ModelicaClass:
         prefixes = set()
-        while self.peek() is not None and self.peek().text in CLASS_PREFIXES:
+        while self.peek_text() in CLASS_PREFIXES:
             prefixes.add(self.next().text)
         kind_tok = self.next()
         kind = kind_tok.text
-        if kind == "operator" and self.peek() is not None and self.peek().text in ("record", "function"):
+        if kind == "operator" and self.peek_text() in ("record", "function"):
             kind = self.next().text
         if kind not in CLASS_KINDS:
             raise self.error(f"expected a class definition, found {kind!r}", kind_tok)
@@ -243,7 +251,7 @@ class _Parser:
         if self.at("="):
             self.next()
             short_prefixes = set()
-            while self.peek() is not None and self.peek().text in ("input", "output", "flow", "stream",
+            while self.peek_text() in ("input", "output", "flow", "stream",
                                                                      "parameter", "constant", "discrete"):
                 short_prefixes.add(self.next().text)
             if self.at("enumeration"):
@@ -296,7 +304,7 @@ class _Parser:
                 statement_start = True
                 continue
             if tok.kind == "ident" and (text in ("equation", "algorithm") or (
-                    text == "initial" and self.peek(1) is not None and self.peek(1).text in ("equation",
+                    text == "initial" and self.peek_text(1) in ("equation",
                                                                                             "algorithm"))):
                 if text == "initial":
                     self.next()
@@ -329,7 +337,7 @@ class _Parser:
     def element(self, cls: ModelicaClass, protected: bool) -> None:
         if self.at("import"):
             self.next()
-            if self.peek(1) is not None and self.peek(1).text == "=":
+            if self.peek_text(1) == "=":
                 alias = self.next().text
                 self.next()
                 cls.imports[alias] = self.name()
@@ -352,7 +360,7 @@ class _Parser:
             cls.extends.append(Extends(base, mods, annotation))
             return
         j = 0
-        while self.peek(j) is not None and self.peek(j).text in CLASS_PREFIXES:
+        while self.peek_text(j) in CLASS_PREFIXES:
             j += 1
         kind = self.peek(j)
         if kind is not None and kind.kind == "ident" and kind.text in CLASS_KINDS:
@@ -361,9 +369,11 @@ class _Parser:
             self.expect(";")
             return
         prefixes = set()
-        while self.peek() is not None and self.peek().text in COMPONENT_PREFIXES:
+        while self.peek_text() in COMPONENT_PREFIXES:
             prefixes.add(self.next().text)
         first = self.peek()
+        if first is None:
+            raise self.error("unexpected end of file")
         type_name = self.name()
         type_dims = ""
         if self.at("["):
@@ -396,7 +406,7 @@ class _Parser:
 
     def _skip_to_semicolon(self) -> None:
         while not self.at(";"):
-            if self.peek() is not None and self.peek().text in "({[" and self.peek().kind == "op":
+            if self.peek_kind() == "op" and self.peek_text() in ("(", "{", "["):
                 self.skip_balanced()
             else:
                 self.next()
@@ -429,7 +439,7 @@ class _Parser:
         mods: dict[str, str] = {}
         self.expect("(")
         while not self.at(")"):
-            while self.peek() is not None and self.peek().text in ("each", "final", "redeclare", "replaceable"):
+            while self.peek_text() in ("each", "final", "redeclare", "replaceable"):
                 self.next()
             key = self.name()
             if self.at("("):
@@ -468,7 +478,7 @@ class _Parser:
     def arguments(self, closing: str) -> Record:
         record = Record("")
         while not self.at(closing):
-            while self.peek() is not None and self.peek().text in ("each", "final"):
+            while self.peek_text() in ("each", "final"):
                 self.next()
             tok = self.peek()
             if tok is not None and tok.kind == "ident" and self.at("=", 1) and not self.at("==", 1):
@@ -615,6 +625,7 @@ def _tokenize(text: str, path: Path | None) -> list[Token]:
             line = text.count("\n", 0, pos) + 1
             raise InputError(f"{path or '<text>'}:{line}: cannot read {text[pos:pos + 20]!r}")
         kind = m.lastgroup
+        assert kind is not None  # every alternative of _TOKEN is a named group
         if kind != "skip":
             tokens.append(Token(kind, m.group(), m.start(), m.end()))
         pos = m.end()

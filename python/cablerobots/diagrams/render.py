@@ -97,11 +97,11 @@ def to_svg(drawing: Drawing) -> str:
             fill = _rgb(shape.fill) if shape.fill else "none"
             if shape.hatch:
                 key = f"h{shape.hatch}{_rgb(shape.stroke or (0, 0, 0))[1:]}{_rgb(shape.fill or (255, 255, 255))[1:]}"
-                lines = "".join(f'<path d="{d}" stroke="{_rgb(shape.stroke or (0, 0, 0))}" stroke-width="0.5"/>'
+                hatch_lines = "".join(f'<path d="{d}" stroke="{_rgb(shape.stroke or (0, 0, 0))}" stroke-width="0.5"/>'
                                 for d in _HATCH_SVG.get(shape.hatch, []))
                 background = f'<rect width="4" height="4" fill="{fill}"/>' if shape.fill else ""
                 defs[key] = (f'<pattern id="{key}" width="4" height="4" patternUnits="userSpaceOnUse" '
-                             f'patternTransform="scale({s / 1.5:.2f})">{background}{lines}</pattern>')
+                             f'patternTransform="scale({s / 1.5:.2f})">{background}{hatch_lines}</pattern>')
                 fill = f"url(#{key})"
             body.append(f'<polygon points="{pts}" fill="{fill}" {stroke} stroke-linejoin="round"/>')
         else:
