@@ -3,7 +3,7 @@ script (page.js) has the same camera and the same fit; the video uses this one."
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -38,9 +38,11 @@ class Camera:
     distance: float
     azimuth_deg: float = DEFAULT_AZIMUTH_DEG
     elevation_deg: float = DEFAULT_ELEVATION_DEG
+    # basis(), kept: projected thousands of times per video (not an argument, not compared or shown)
+    _basis: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "_basis", self.basis())  # projected thousands of times per video
+        object.__setattr__(self, "_basis", self.basis())
 
     def basis(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Eye position and the right, up and forward unit vectors."""

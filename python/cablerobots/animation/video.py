@@ -40,7 +40,8 @@ def pulley_labels(pixels: np.ndarray, distance: float) -> list[tuple[tuple[float
 def _colour(value: float, low: float, high: float, stops: np.ndarray) -> tuple[int, int, int]:
     u = min(max((value - low) / (high - low), 0.0), 1.0) * (len(stops) - 1)
     i = min(int(u), len(stops) - 2)
-    return tuple(int(round(c)) for c in stops[i] + (stops[i + 1] - stops[i]) * (u - i))
+    red, green, blue = (int(round(c)) for c in stops[i] + (stops[i + 1] - stops[i]) * (u - i))
+    return red, green, blue
 
 
 class _Renderer:
@@ -181,13 +182,16 @@ def write_video(scene: RunScene, path: Path, speed: float = 5.0, fps: float = 15
                 tmp, format="GIF", save_all=True, append_images=rest,
                 duration=gif_frame_durations_ms(len(resampled.time_s), fps), loop=0, optimize=False)
         else:
+            assert ffmpeg is not None  # an MP4 without ffmpeg was refused above
             command = [ffmpeg, "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24",
                        "-s", f"{size[0]}x{size[1]}", "-r", f"{fps:g}", "-i", "-", "-pix_fmt", "yuv420p",
                        "-vcodec", "libx264", "-f", "mp4", str(tmp)]
             with subprocess.Popen(command, stdin=subprocess.PIPE) as encoder:
+                stdin = encoder.stdin
+                assert stdin is not None  # stdin=PIPE
                 for image in frames:
-                    encoder.stdin.write(image.tobytes())
-                encoder.stdin.close()
+                    stdin.write(image.tobytes())
+                stdin.close()
                 if encoder.wait() != 0:
                     raise ToolUnavailableError(f"ffmpeg failed to write {path.name} (exit code {encoder.returncode})")
     return path
