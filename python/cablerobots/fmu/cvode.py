@@ -120,7 +120,7 @@ class CVodeDriver(CVodeSolver):
         self.get_nominals, self.set_time = model.getNominalsOfContinuousStates, model.setTime
         self.input, self.error_info, self.reltol = inputs, None, relative_tolerance
         self._inputs = ContinuousInputs(model, inputs)
-        self._input_key = None  # (time, after_event) of the inputs last set by a callback
+        self._input_key: tuple[float, bool] | None = None  # (time, after_event) of the inputs last set by a callback
         self._component = model.component
         self._raw_set_time = raw_function(model, "fmi2SetTime", [c_void_p, c_double])
         self._raw_set_x = raw_function(model, "fmi2SetContinuousStates", [c_void_p, c_void_p, c_size_t])
@@ -154,7 +154,7 @@ class CVodeDriver(CVodeSolver):
         _check(_set_max_order(self.cvode_mem, MAX_BDF_ORDER), "CVodeSetMaxOrd")
         _check(CVodeSetNoInactiveRootWarn(self.cvode_mem), "CVodeSetNoInactiveRootWarn")
         _check(SUNContext_PushErrHandler(self.sunctx, self.ehfun_, None), "SUNContext_PushErrHandler")
-        self.jacobian_path = None  # 'dense' (cablerobots_jacobian), 'columns', None: CVode's differences
+        self.jacobian_path: str | None = None  # 'dense' (cablerobots_jacobian), 'columns', None: CVode's differences
         dense = dense_jacobian(model)
         if jacobian is None:
             jacobian = dense is not None

@@ -81,6 +81,7 @@ def simulate(
     with open_instance(fmu, md, mode, log) as running:
         try:
             if mode == "me":
+                assert interval is not None and relative_tolerance is not None  # ME: both defaulted above
                 result = run_model_exchange(running, md, inputs, start_values, start_time, stop_time, output,
                                             interval, relative_tolerance, step_finished, jacobian)
             else:
