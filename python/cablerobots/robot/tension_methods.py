@@ -63,7 +63,7 @@ from cablerobots.robot.wrench_sets import capacity_margins
 
 TensionMethod = Literal["qp", "closed-form", "improved-closed-form", "puncture", "barycentre"]
 #: The names accepted by :func:`distribute`.
-TENSION_METHODS: tuple[str, ...] = ("qp", "closed-form", "improved-closed-form", "puncture", "barycentre")
+TENSION_METHODS: tuple[TensionMethod, ...] = ("qp", "closed-form", "improved-closed-form", "puncture", "barycentre")
 #: Methods that find tensions whenever the pose is wrench-feasible.
 COMPLETE_METHODS: tuple[str, ...] = ("qp", "barycentre")
 

@@ -7,7 +7,9 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 from ..library import FMUS_HELP, add_backend_argument
 from ..stiffness import StiffnessRule
@@ -38,7 +40,7 @@ def run(out: Path, fmu_dir: Path | None = None, backend: str = "auto",
     # the examples and the CABLAR FMUs of the trajectory runs, two builds at a time, largest first
     rules = tuple(StiffnessRule.of(rule) for rule in rules)
     robots = [(cablar.CABLAR_MODEL, cablar.cablar_modifiers(rule=rule)) for rule in rules]
-    requests = robots + [(model, {}) for model in models]
+    requests: list[tuple[str, Mapping[str, Any] | None]] = [*robots, *((model, {}) for model in models)]
     _say(f"FMUs: {len(requests)} (built two at a time when missing or stale)")
     built = ensure_fmus(library, requests, fmu_dir, backend=backend,
                         done=lambda model, fmu: print(f"built {fmu}", flush=True))

@@ -359,7 +359,7 @@ NAV_NAMES = {"animation": "animation", "build": "build", "sag": "sag", "runs": "
 
 def _nav(sections: list[list[str]]) -> str:
     """Links to the sections on the page (a section a folder lacks is left out, and its link)."""
-    ids = [re.match(r"<h2 id='([^']+)'>", section[0]).group(1) for section in sections if section]
+    ids = [m.group(1) for section in sections if section and (m := re.match(r"<h2 id='([^']+)'>", section[0]))]
     return "<nav>" + "".join(f"<a href='#{i}'>{_esc(NAV_NAMES.get(i, i))}</a>" for i in ids) + "</nav>"
 
 

@@ -38,7 +38,7 @@ from ..robot.kinematics import inverse_kinematics_many
 from ..robot.tension import required_wrenches
 from ..robot.tension_methods import TENSION_METHODS, distribute_many
 from ..robot.trajectory import Trajectory
-from ..robot.workspace import anchor_box, cable_geometry, evaluate_workspace, position_grid
+from ..robot.workspace import WorkspaceResult, anchor_box, cable_geometry, evaluate_workspace, position_grid
 
 FEEDFORWARD_RATE_HZ = 100.0
 GRID_STEP_M = 0.02
@@ -120,7 +120,7 @@ def workspace_timing(robot: CableRobot | None = None) -> dict[str, float]:
     for label, kind, method in (("static, margin only", "static", None),
                                 ("static, with barycentre tensions", "static", "barycentre"),
                                 ("wrench-closure", "wrench-closure", None)):
-        result = {}
+        result: dict[str, WorkspaceResult] = {}
 
         def run(kind=kind, method=method, result=result):
             result["r"] = evaluate_workspace(robot.anchors_m, robot.attachments_m,

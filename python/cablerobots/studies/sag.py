@@ -17,6 +17,7 @@ import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -118,13 +119,17 @@ def default_parameters(fmu: Path) -> dict[str, float | str]:
 
     names = ("nElm", "T", "cRot", "dRot", "mSpec", "E", "diam", "dAxial", "dDrag", "stiffnessRule")
     found = variables(fmu)
-    parameters = {n: found[n].start for n in names if n in found and found[n].start is not None}
+    parameters: dict[str, float | str] = {}
+    for name in names:
+        start = found[name].start if name in found else None
+        if start is not None:
+            parameters[name] = start
     if "stiffnessRule" in parameters:
         parameters["stiffnessRule"] = list(StiffnessRule)[int(parameters["stiffnessRule"]) - 1].name
     return parameters
 
 
-def swing_time_constant_s(length_m: float, parameters: dict[str, float]) -> float | None:
+def swing_time_constant_s(length_m: float, parameters: dict[str, float | str]) -> float | None:
     """tau = 2·mElm/dDrag (s), the decay time of the masses' swing at rest (see
     SETTLE_TIME_CONSTANTS); None without drag or without the parameters."""
     try:
@@ -136,22 +141,22 @@ def swing_time_constant_s(length_m: float, parameters: dict[str, float]) -> floa
     return 2.0 * m_spec * float(length_m) / nelm / drag
 
 
-def settle_time_limit_s(length_m: float, parameters: dict[str, float]) -> float:
+def settle_time_limit_s(length_m: float, parameters: dict[str, float | str]) -> float:
     """The longest horizon :func:`settle_sag` tries: MAX_STOP_TIME_S, or SETTLE_TIME_CONSTANTS
     swing time constants where the swing decays more slowly than that allows."""
     tau = swing_time_constant_s(length_m, parameters)
     return MAX_STOP_TIME_S if tau is None else max(MAX_STOP_TIME_S, SETTLE_TIME_CONSTANTS * tau)
 
 
-def sag_start_values(length_m: float, parameters: dict[str, float]) -> dict[str, float]:
+def sag_start_values(length_m: float, parameters: dict[str, float | str]) -> dict[str, float]:
     """The start values of one sag run: the cable length and, of ``parameters``, the fitted
     ones and the tension T."""
-    start = {k: v for k, v in parameters.items() if k in FIT_PARAMETERS or k == "T"}
+    start = {k: float(v) for k, v in parameters.items() if k in FIT_PARAMETERS or k == "T"}
     start["L"] = float(length_m)
     return start
 
 
-def settle_sag(fmu: Path, length_m: float, parameters: dict[str, float], mode: str = "cs",
+def settle_sag(fmu: Path, length_m: float, parameters: dict[str, float | str], mode: str = "cs",
                overrides: Mapping[str, float] | None = None) -> SettledSag:
     """Run the sag test from the straight start until the sag moves by at most SETTLE_TOL_M over
     the last second: 10 s, then twice as long each time, up to :func:`settle_time_limit_s`.
@@ -183,12 +188,12 @@ def settle_sag(fmu: Path, length_m: float, parameters: dict[str, float], mode: s
         stop = min(2 * stop, limit)
 
 
-def simulate_sag(fmu: Path, length_m: float, parameters: dict[str, float], mode: str = "cs") -> float:
+def simulate_sag(fmu: Path, length_m: float, parameters: dict[str, float | str], mode: str = "cs") -> float:
     """Sag (m) of the mid-span mass at rest for one cable length (:func:`settle_sag`)."""
     return settle_sag(fmu, length_m, parameters, mode).sag_m
 
 
-def settle_curve(fmu: Path, lengths_m: np.ndarray, parameters: dict[str, float], mode: str = "cs",
+def settle_curve(fmu: Path, lengths_m: np.ndarray, parameters: dict[str, float | str], mode: str = "cs",
                  progress: bool = False, overrides: Mapping[str, float] | None = None) -> list[SettledSag]:
     """The settled sag at each length (:func:`settle_sag`)."""
     iterator = lengths_m
@@ -199,13 +204,13 @@ def settle_curve(fmu: Path, lengths_m: np.ndarray, parameters: dict[str, float],
     return [settle_sag(fmu, float(length), parameters, mode, overrides) for length in iterator]
 
 
-def sag_curve(fmu: Path, lengths_m: np.ndarray, parameters: dict[str, float], mode: str = "cs",
+def sag_curve(fmu: Path, lengths_m: np.ndarray, parameters: dict[str, float | str], mode: str = "cs",
               progress: bool = False) -> np.ndarray:
     """Sag (mm) at each length."""
     return np.array([s.sag_m * 1e3 for s in settle_curve(fmu, lengths_m, parameters, mode, progress)])
 
 
-def fit_parameters(fmu: Path, table: pd.DataFrame, parameters: dict[str, float], mode: str = "cs",
+def fit_parameters(fmu: Path, table: pd.DataFrame, parameters: dict[str, float | str], mode: str = "cs",
                    progress: bool = False) -> FitResult:
     """Least-squares fit of (cRot, mSpec) to the experiment column; the same values for all rows.
 
@@ -361,7 +366,7 @@ def run(nelm: int = DEFAULT_NELM, out: Path | str = "results/sag", fit: bool = F
     frame = compare(table, np.array([s.sag_m * 1e3 for s in settled]), rows if fit else None)
     checked = error_summary(frame)
     errors = frame["abs_error_mm"].to_numpy()
-    summary = {
+    summary: dict[str, Any] = {
         "max_abs_error_mm": checked["max_abs_error_mm"],
         "rms_error_mm": checked["rms_error_mm"],
         "max_sag_mm": checked["max_sag_mm"],
