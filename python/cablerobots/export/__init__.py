@@ -208,13 +208,13 @@ def ensure_fmus(library: LibraryArgument, requests: list[tuple[str, Mapping[str,
     with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("forkserver")) as pool:
         futures = {pool.submit(ensure_fmu, library, model, out_dir, backend, modifiers): k
                    for k, (model, modifiers) in enumerate(requests)}
-        paths: list[Path | None] = [None] * len(requests)
+        ready: dict[int, Path] = {}
         for future in as_completed(futures):
             k = futures[future]
-            paths[k] = future.result()
+            ready[k] = future.result()
             if done:
-                done(requests[k][0], paths[k])
-    return paths
+                done(requests[k][0], ready[k])
+    return [ready[k] for k in range(len(requests))]
 
 
 __all__ = ["export_fmu", "ensure_fmus", "export_fmu_report", "ensure_fmu", "fmu_name", "model_identifier",

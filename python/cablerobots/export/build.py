@@ -115,8 +115,8 @@ def compile_shared_library(sources: GeneratedSources, optimisation: str = "-O2")
     out = sources.directory / f"{sources.model_identifier}.so"
     include_dirs = [fmi_headers(), sources.directory, WRAPPER_DIR]
     common = ["-fPIC", "-std=gnu99", "-fvisibility=hidden", "-DCASADI_SYMBOL_EXPORT="]
-    jobs = [(WRAPPER_DIR / name, [optimisation, *common], None)
-            for name in WRAPPER_SOURCES]
+    jobs: list[tuple[Path, list[str], Path | None]] = [(WRAPPER_DIR / name, [optimisation, *common], None)
+                                                       for name in WRAPPER_SOURCES]
     jobs += [(c, [*GENERATED_OPTIMISATION, *common], object_cache_dir()) for c in sources.c_files]
     jobs.sort(key=lambda job: -job[0].stat().st_size)  # the longest first
     with ThreadPoolExecutor(COMPILE_JOBS) as pool:

@@ -253,7 +253,7 @@ def _event_functions(model: OdeModel) -> list[ca.Function]:
         ca.Function("cr_ind", [t, x, u, p, cp], [dense(ev.indicators)]),
         ca.Function("cr_rate", [t, x, u, p, cp], [dense(ev.indicator_rates)]),
         ca.Function("cr_tev", [p, cp], [dense(ev.event_times), dense(ev.sample_intervals)]),
-        ca.Function("cr_dinit", [t, u, p, cp, model.xs], [dense(ev.d_init)]),
+        ca.Function("cr_dinit", [t, u, p, cp, model.xs], [dense(ev.initial_discrete())]),
     ]
 
 
@@ -484,8 +484,8 @@ def _model_description(model: OdeModel, variables: list[ScalarVariable], identif
         + _attr("guid", guid)
         + _attr("description", model.description or None)
         + _attr("version", version)
-        + _attr("generationTool",
-                f"CableRobots {__version__} builtin exporter (rumoca {RUMOCA_VERSION}, CasADi {ca.__version__})")
+        + _attr("generationTool",  # casadi has __version__; its stubs (casadi.pyi) lack it
+                f"CableRobots {__version__} builtin exporter (rumoca {RUMOCA_VERSION}, CasADi {ca.__version__})")  # type: ignore[attr-defined]
         + _attr("variableNamingConvention", "structured")
         + _attr("numberOfEventIndicators", str(model.events.n_indicators if model.events else 0))
         + ">"
@@ -519,7 +519,7 @@ def _model_description(model: OdeModel, variables: list[ScalarVariable], identif
                      or variability == "constant")
         start = _fmi_value(v, v.start) if has_start else None
         if v.type == "Real":
-            derivative = position[id(states[v.state_index])] if v.role == DERIVATIVE else None
+            derivative = position[id(states[v.state()])] if v.role == DERIVATIVE else None
             out.append("      <Real" + _attr("unit", v.unit) + _attr("min", v.min) + _attr("max", v.max)
                        + _attr("nominal", v.nominal) + _attr("start", start)
                        + _attr("derivative", None if derivative is None else str(derivative)) + "/>")
@@ -530,7 +530,7 @@ def _model_description(model: OdeModel, variables: list[ScalarVariable], identif
     out.append("  <ModelStructure>")
     dependencies = description.dependencies(model, position)
     outputs = [v for v in variables if v.role == OUTPUT or v.is_output]
-    derivatives = sorted((v for v in variables if v.role == DERIVATIVE), key=lambda v: v.state_index)
+    derivatives = sorted((v for v in variables if v.role == DERIVATIVE), key=lambda v: v.state())
     initial_unknowns = sorted((v for v in variables if v.role in (OUTPUT, DERIVATIVE, CALCULATED) or v.is_output
                                or (v.role == STATE and not v.exact_start)), key=lambda v: position[id(v)])
     for kind, unknowns in (("Outputs", outputs), ("Derivatives", derivatives), ("InitialUnknowns", initial_unknowns)):

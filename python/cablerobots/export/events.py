@@ -72,7 +72,7 @@ class EventContext:
         self.condition_array: str | None = None  # rumoca's name of the condition array
         self.condition_nodes: list[Any] = []  # f_c[k] right-hand sides
         self._condition_values: dict[str, Array] = {}
-        self.evaluator = None
+        self._evaluator: Evaluator | None = None  # set by the translator once its evaluator exists
         self._varying = varying  # symbols that make an expression time-varying
         self._varying_names: set[str] | None = None
         # pre() of continuous variables at an event: markers, so that a relation of them is
@@ -186,6 +186,17 @@ class EventContext:
             return None
         above = self.relation("Gt", a, b, node)
         return _if_else(above, a, b) if name == "Max" else _if_else(above, b, a)
+
+    @property
+    def evaluator(self) -> Evaluator:
+        """The evaluator of the model equations whose event hooks this context is."""
+        if self._evaluator is None:
+            raise AssertionError("the event context is used before the translator set its evaluator")
+        return self._evaluator
+
+    @evaluator.setter
+    def evaluator(self, evaluator: Evaluator) -> None:
+        self._evaluator = evaluator
 
     def builtin(self, name: str, args: list, scope, node: Any) -> Array | None:
         """Pre, Edge, Change, Initial, Sample; None for other builtins."""
@@ -313,7 +324,8 @@ def _dependency_order(nodes: list, array: str | None) -> list[int]:
     initialisation is c)."""
     deps, soft = [], []
     for node in nodes:
-        found, found_pre = set(), set()
+        found: set[int] = set()
+        found_pre: set[int] = set()
         for ref in _refs(node):
             name = ref.get("name")
             name = name.get("name") if isinstance(name, dict) else name
@@ -393,7 +405,7 @@ def _var_refs(node: Any) -> list[str]:
     names = []
     for ref in _refs(node):
         name = ref.get("name")
-        names.append(name.get("name") if isinstance(name, dict) else str(name))
+        names.append(str(name.get("name")) if isinstance(name, dict) else str(name))
     return names
 
 
@@ -431,7 +443,7 @@ def _shape(node: Any, strip_pre: bool) -> Any:
     ref = node.get("VarRef")
     if isinstance(ref, dict):
         name = ref.get("name")
-        name = name.get("name") if isinstance(name, dict) else str(name)
+        name = str(name.get("name")) if isinstance(name, dict) else str(name)
         if strip_pre and name.startswith(PRE_PREFIX):
             name = name[len(PRE_PREFIX):]
         return ("VarRef", name, _shape(ref.get("subscripts") or [], strip_pre))
@@ -481,7 +493,7 @@ def live_values(conditions: list[Condition], flags: ca.SX, t: ca.SX) -> list[ca.
     conditions live too). ``flags[1 + k]``: time event k is due now / sample k fires now /
     state event k reached its crossing exactly (1: true, 2: false past it). When-condition
     slots come last: their values read the relations live (but other slots held: their pre())."""
-    out: list[ca.SX | None] = [None] * len(conditions)
+    out: dict[int, ca.SX] = {}  # condition index -> its value
     held = [c.held for c in conditions]
     relations = [c for c in conditions if c.op is not None or c.kind == SAMPLE]
     for cond in relations:
@@ -490,11 +502,12 @@ def live_values(conditions: list[Condition], flags: ca.SX, t: ca.SX) -> list[ca.
             out[cond.index] = due
             continue
         lhs, rhs = ca.SX(cond.lhs), ca.SX(cond.rhs)
-        done = [c.index for c in relations if out[c.index] is not None]
+        done = [c.index for c in relations if c.index in out]
         if done:
             prior = ca.vertcat(*[held[k] for k in done])
             now = ca.vertcat(*[out[k] for k in done])
             lhs, rhs = ca.substitute(lhs, prior, now), ca.substitute(rhs, prior, now)
+        assert cond.op is not None  # a relation: samples, the others without op, are handled above
         value = COMPARE[cond.op](lhs, rhs)
         if cond.kind == STATE_EVENT:
             # flag 1/2: the indicator is exactly zero and the relation takes its value just past
@@ -509,14 +522,14 @@ def live_values(conditions: list[Condition], flags: ca.SX, t: ca.SX) -> list[ca.
         placeholders = ca.vertcat(*[c.live for c in relations])
         now = ca.vertcat(*[out[c.index] for c in relations])
     for cond in conditions:
-        if out[cond.index] is None:
+        if cond.index not in out:
             value = ca.SX(cond.value if cond.value is not None else cond.held)
             out[cond.index] = ca.substitute(value, placeholders, now) if relations else value
-    return out
+    return [out[k] for k in range(len(conditions))]
 
 
 def _right_limit(cond: Condition, t: ca.SX) -> ca.SX:
-    slope = ca.jacobian(cond.indicator, t)
+    slope = ca.jacobian(cond.indicator_expr(), t)
     if cond.op in ("Gt", "Ge"):
         return ca.SX(slope > 0)
     if cond.op in ("Lt", "Le"):
@@ -654,8 +667,8 @@ def build_event_system(model: EventInputs, cont_unknowns: list, cont_solution: l
         x_new[k] = x_new[k] + (solved(value) - model.x[k])
     d_new = [torn[d.name()] if d.name() in torn else solved(d) for d in discrete]
     indicators = [c for c in conditions if c.kind == STATE_EVENT]
-    indicator_values = _vec([ca.substitute(c.indicator, cont_values, _vec(cont_solution))
-                             if cont_values.numel() else c.indicator for c in indicators])
+    indicator_values = _vec([ca.substitute(c.indicator_expr(), cont_values, _vec(cont_solution))
+                             if cont_values.numel() else c.indicator_expr() for c in indicators])
     xdot = _vec(cont_solution[:len(model.xd)])
     x = _vec(model.x)
     rates = ca.jacobian(indicator_values, model.t) if indicator_values.numel() else ca.SX(0, 1)
@@ -698,6 +711,8 @@ def _assignments(model: EventInputs, eq: dict, discrete: list[ca.SX]) -> list[As
     if not target:
         return None
     name = target.get("name") if isinstance(target, dict) else target
+    if not isinstance(name, str):
+        return None
     names = {d.name() for d in discrete}
     lhs = scalars(model.target(name, eq))
     if not all(isinstance(v, ca.SX) and v.is_symbolic() and v.name() in names for v in lhs):
@@ -753,6 +768,8 @@ def _solve_event_equations(equations: list, assignments: list[Assignment], conti
 def _reinit(model: EventInputs, eq: dict) -> list[tuple[int, Any]]:
     """``reinit(x, e)`` as rumoca lowers it: ``x = if guard then e else x``; (state index, value)."""
     target = eq["lhs"].get("name") if isinstance(eq["lhs"], dict) else eq["lhs"]
+    if not isinstance(target, str):
+        raise ExportError(f"reinit() of {target!r}, which names no state")
     state = model.target(target, eq)
     value = model.evaluator.eval(eq["rhs"])
     index = {s.name(): i for i, s in enumerate(model.x)}

@@ -12,7 +12,7 @@ import math
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeAlias
 
 import casadi as ca
 import numpy as np
@@ -21,6 +21,8 @@ from ..errors import ExportError, UnsupportedConstructError
 from .frontend import SourceMap
 
 Array = np.ndarray
+# what an expression evaluates to: an array (numbers, SX, strings) or a record
+Value: TypeAlias = "np.ndarray | RecordValue"
 NAMED_ARG = "__rumoca_named_arg__."
 
 
@@ -196,7 +198,7 @@ def _builtin_external(external: dict) -> str | None:
 
 
 # Builtins that only make sense on numbers: on symbolic arguments they would create events.
-EVENT_FUNCTIONS = {
+EVENT_FUNCTIONS: dict[str, Callable[..., float]] = {
     "Floor": math.floor,
     "Ceil": math.ceil,
     "Integer": math.floor,
@@ -211,7 +213,7 @@ def _trunc(x: Any) -> Any:
 
 # The same of discrete-time values, symbolically (they change at events only, so no event
 # of their own is needed).
-SYMBOLIC_EVENT_FUNCTIONS = {
+SYMBOLIC_EVENT_FUNCTIONS: dict[str, Callable[..., Any]] = {
     "Floor": lambda a: ca.floor(a),
     "Ceil": lambda a: ca.ceil(a),
     "Integer": lambda a: ca.floor(a),
@@ -240,17 +242,18 @@ class Scope:
     """Name lookup: a dictionary of locals (function variables, loop iterators) in front of
     the model's variables. Modelica functions have one flat namespace, so one dict serves."""
 
-    def __init__(self, lookup: Callable[[str], Array | None], local: dict | None = None):
+    def __init__(self, lookup: Callable[[str], Value | None], local: dict | None = None):
         self._lookup = lookup
-        self.local: dict[str, Array] = local if local is not None else {}
+        self.local: dict[str, Value] = local if local is not None else {}
 
-    def get(self, name: str) -> Array | None:
+    def get(self, name: str) -> Value | None:
         if name in self.local:
             return self.local[name]
         head, dot, rest = name.partition(".")
-        if dot and isinstance(self.local.get(head), RecordValue):
+        record = self.local.get(head)
+        if dot and isinstance(record, RecordValue):
             try:
-                return self.local[head].path(rest)
+                return record.path(rest)
             except KeyError:
                 return None
         return self._lookup(name)
@@ -265,7 +268,7 @@ class Evaluator:
 
     def __init__(
         self,
-        lookup: Callable[[str], Array | None],
+        lookup: Callable[[str], Value | None],
         functions: dict[str, Any],
         sources: SourceMap,
         der: Callable[[Array, dict], Array] | None = None,
@@ -401,7 +404,7 @@ class Evaluator:
     def _constant_subscripts(self, subs: list, scope: Scope, node: Any) -> str:
         indices = []
         for sub in subs:
-            (kind, body), = sub.items() if isinstance(sub, dict) else (("Colon", None),)
+            (kind, body), = sub.items() if isinstance(sub, dict) else (("Colon", {}),)
             if kind == "Index":
                 indices.append(int(body["value"]))
             elif kind == "Expr":
@@ -638,25 +641,26 @@ class Evaluator:
         elif "format" in named:
             text = f"%{scalars(named['format'])[0]}" % number
         else:
-            digits = int(to_number(scalars(named["significantDigits"])[0])) if "significantDigits" in named else 6
+            digits = int(self._constant_argument(named, "significantDigits", 6, node))
             text = f"{number:.{digits}g}"
-        width = int(to_number(scalars(named["minimumLength"])[0])) if "minimumLength" in named else 0
-        left = bool(to_number(scalars(named["leftJustified"])[0])) if "leftJustified" in named else True
+        width = int(self._constant_argument(named, "minimumLength", 0, node))
+        left = bool(self._constant_argument(named, "leftJustified", True, node))
         return text.ljust(width) if left else text.rjust(width)
 
-    def call(self, name: str, positional: list[Array], named: dict[str, Array], node: Any) -> list[Array]:
+    def call(self, name: str, positional: list[Array], named: dict[str, Array], node: Any) -> list[Value]:
         """Inline a Modelica function: run its algorithm on symbolic arguments."""
         function = self.functions.get(name)
         if function is None:
             raise self.unsupported(f"call of unknown function {name}", node)
         external = function.get("external")
-        if external and _builtin_external(external) is None:
+        builtin = _builtin_external(external) if external else None
+        if external and builtin is None:
             raise self.unsupported(f"external function {name}", node)
         self._call_depth += 1
         if self._call_depth > 50:
             raise self.unsupported(f"recursive function {name}", node)
         try:
-            local: dict[str, Array] = {}
+            local: dict[str, Value] = {}
             fscope = Scope(self.scope._lookup, local)
             inputs = function["inputs"]
             if len(positional) > len(inputs):
@@ -672,9 +676,14 @@ class Evaluator:
                     raise ExportError(f"missing argument {inp['name']} of {name} ({self.where(node)})")
             if function.get("is_constructor"):  # a record constructor: its inputs are the fields
                 return [RecordValue({inp["name"]: local[inp["name"]] for inp in inputs}, name)]
-            if external:  # Modelica.Math.sin and its kind: the builtin of that name
-                builtin = _builtin_external(external)
-                return [_elementwise(SCALAR_FUNCTIONS[builtin], *(local[a] for a in external["arg_names"]))]
+            if builtin is not None:  # Modelica.Math.sin and its kind: the builtin of that name
+                arguments: list[Array] = []
+                for arg_name in external["arg_names"]:
+                    value = local[arg_name]
+                    if isinstance(value, RecordValue):
+                        raise self.unsupported(f"a record argument of the external function {name}", node)
+                    arguments.append(value)
+                return [_elementwise(SCALAR_FUNCTIONS[builtin], *arguments)]
             for var in function.get("outputs", []) + function.get("locals", []):
                 local[var["name"]] = self._initial_value(var, fscope)
             try:
@@ -685,7 +694,16 @@ class Evaluator:
         finally:
             self._call_depth -= 1
 
-    def _initial_value(self, var: dict, scope: Scope) -> Array:
+    def _constant_argument(self, named: dict[str, Array], name: str, default: float, node: Any) -> float:
+        """The number String()'s argument ``name`` is, ``default`` when it is not given."""
+        if name not in named:
+            return default
+        number = to_number(scalars(named[name])[0])
+        if number is None:
+            raise self.unsupported(f"String() with a {name} that is not a constant", node)
+        return number
+
+    def _initial_value(self, var: dict, scope: Scope) -> Value:
         if var.get("default") is not None:
             return self.eval(var["default"], scope)
         if var.get("type_class") == "Record":
@@ -775,7 +793,8 @@ class Evaluator:
     def _assign_name(self, name: str, subs: list, value: Array, scope: Scope, node) -> None:
         if name not in scope.local:
             raise self.unsupported(f"assignment to {name}, which is not a variable of the function", node)
-        if isinstance(value, RecordValue) or isinstance(scope.local[name], RecordValue):
+        current = scope.local[name]
+        if isinstance(value, RecordValue) or isinstance(current, RecordValue):
             if subs or not isinstance(value, RecordValue):
                 raise self.unsupported(f"assignment of a record to {name} that is not one", node)
             scope.local[name] = value
@@ -783,7 +802,7 @@ class Evaluator:
         if not subs:
             scope.local[name] = arr(value).copy()
             return
-        target = scope.local[name].copy()  # copy on write: branch snapshots share arrays
+        target = current.copy()  # copy on write: branch snapshots share arrays
         index = tuple(self._subscript_index(s, target.shape[i], scope, node) for i, s in enumerate(subs))
         target[index] = value
         scope.local[name] = target
@@ -880,7 +899,7 @@ class Evaluator:
         return arr(value[index])
 
     def _subscript_index(self, sub: Any, size: int, scope: Scope, node):
-        (kind, body), = sub.items() if isinstance(sub, dict) else (("Colon", None),)
+        (kind, body), = sub.items() if isinstance(sub, dict) else (("Colon", {}),)
         if kind == "Colon":
             return slice(None)
         if kind == "Index":

@@ -47,7 +47,8 @@ class SourceMap:
         return self._file(span, hint) if isinstance(span, dict) and "start" in span else None
 
     def _file(self, span: dict, hint: str | None = None) -> Path | None:
-        path = self.by_hash.get(span.get("source"))
+        source = span.get("source")
+        path = self.by_hash.get(source) if isinstance(source, int) else None
         if path is None and len(self.files) == 1:
             path = next(iter(self.files))  # a single file: every span is in it
         return path or self._guess(span, hint)
@@ -291,7 +292,7 @@ def _check_enumeration_modifiers(modifiers: dict[str, Any], flat: dict[str, Any]
             continue
         choices = literals.get(declared.split(".")[-1])
         if choices:
-            longest = {}
+            longest: dict[int, str] = {}
             for ordinal, key in choices:  # the fully qualified spelling of each literal
                 if len(key) > len(longest.get(ordinal, "")):
                     longest[ordinal] = key
@@ -314,9 +315,9 @@ def _front_end_error(err: BaseException, model: str, prepared: PreparedLibraries
                 continue
             text = str(getattr(diagnostic, "message", ""))
             at = re.search(r"\[(?:[^\]]*/)?([^/\]]+?):(\d+):\d+\]", text)
-            reason = re.search(r"×\s*(.+)", text)
+            cause = re.search(r"×\s*(.+)", text)
             where = f"{at.group(1)}:{at.group(2)}" if at else f"{copy.name}:{diagnostic.line}"
-            return ExportError(f"Modelica syntax error: {reason.group(1).strip() if reason else _first_line(err)} "
+            return ExportError(f"Modelica syntax error: {cause.group(1).strip() if cause else _first_line(err)} "
                                f"({where})")
     short = model.split(".")[-1]
     declared = re.compile(rf"\b(?:model|block|class|package|connector|record|function)\s+{re.escape(short)}\b")
@@ -392,7 +393,7 @@ def _index_sources(flat: dict, sources: SourceMap) -> None:
     for source, refs in samples.items():
         scores = {path: sum(1 for a, b, ident in refs if ident in text[a:b])
                   for path, text in sources.files.items()}
-        best = max(scores, key=scores.get, default=None)
+        best = max(scores, key=lambda path: scores[path], default=None)
         if best is not None and scores[best] > 0:
             sources.by_hash[source] = best
 

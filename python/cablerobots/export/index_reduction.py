@@ -112,7 +112,8 @@ def reduce_index(equations: list[Equation], chains: list[Chain], t: ca.SX, input
 
 def _partition(chains: list[Chain], dummies: set[tuple[int, int]]):
     """States (a symbol whose derivative is no dummy) and the other unknowns of a selection."""
-    states, unknowns = [], []
+    states: list[tuple[int, int]] = []
+    unknowns: list[tuple[int, int]] = []
     for c, chain in enumerate(chains):
         for k in range(len(chain.syms)):
             is_state = k + 1 < len(chain.syms) and (c, k + 1) not in dummies
@@ -230,8 +231,15 @@ class _Pantelides:
                 for ve in sorted(self.seen_e):
                     self._differentiate(ve)
                 for c in self.seen_v:
-                    self.assign[c] = self.child[self.assign[c]]
-                e = self.child[e]
+                    self.assign[c] = self._child_of(self.assign[c])
+                e = self._child_of(e)
+
+    def _child_of(self, e: int) -> int:
+        """The derivative of equation ``e``, which the caller has differentiated."""
+        child = self.child[e]
+        if child is None:
+            raise AssertionError(f"equation {e} has not been differentiated")
+        return child
 
     def _augment(self, e: int) -> bool:
         self.seen_e.add(e)
@@ -288,10 +296,10 @@ class _Pantelides:
         candidates = [(c, len(chain.syms) - 1) for c, chain in enumerate(self.chains) if len(chain.syms) > 1]
         return g, candidates
 
-    def _next_level(self, g: list[int], chosen: list[tuple[int, int]]):
+    def _next_level(self, g: list[int], chosen: list[tuple[int, int]]) -> tuple[list[int], list[tuple[int, int]]]:
         """The equations one differentiation lower (not the model's own), and the candidates
         there: the chosen dummies integrated once."""
-        return ([self.parent[e] for e in g if self.parent[self.parent[e]] is not None],
+        return ([p for e in g if (p := self.parent[e]) is not None and self.parent[p] is not None],
                 [(c, k - 1) for c, k in chosen if k - 1 >= 1])
 
     def dummy_derivatives(self, sample: dict[str, float]) -> list[tuple[list[int], list[tuple[int, int]]]]:

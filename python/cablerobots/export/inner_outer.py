@@ -198,6 +198,8 @@ def _outer_of(name: str, entry: dict, declarations: dict[Path, list[InnerOuterDe
             continue
         location = next(iter(token.values())).get("location") or {}
         path = copies.get(str(Path(location.get("file_name", "")).resolve()))
+        if path is None:
+            continue
         for declaration in declarations.get(path, []):
             if declaration.kind == "outer" and location.get("start") in declaration.prefix_starts:
                 for k in range(len(parts) - 1):
@@ -205,6 +207,8 @@ def _outer_of(name: str, entry: dict, declarations: dict[Path, list[InnerOuterDe
                         return _Outer(declaration, path, parts[:k + 1], "." + ".".join(parts[k + 1:]))
     span = entry.get("source_span") or {}
     path = sources.file_of(span, _ident(parts[-1]))
+    if path is None:
+        return None
     for declaration in declarations.get(path, []):
         if declaration.kind == "outer" and declaration.type_start == span.get("start") \
                 and _ident(parts[-1]) in declaration.names:
@@ -241,7 +245,7 @@ def _declared_inner(name: str, entry: dict, declarations: dict[Path, list[InnerO
     ident = _ident(split_name(name)[-1])
     span = entry.get("source_span") or {}
     path = sources.file_of(span, ident)
-    return any(d.kind == "inner" and d.type_start == span.get("start") and ident in d.names
+    return path is not None and any(d.kind == "inner" and d.type_start == span.get("start") and ident in d.names
                for d in declarations.get(path, []))
 
 

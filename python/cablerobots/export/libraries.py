@@ -21,7 +21,7 @@ import pickle
 import re
 import shutil
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -96,11 +96,11 @@ def library_entry(path: Path | str) -> Library:
 def path_libraries(environ: dict[str, str] | None = None) -> list[Library]:
     """The libraries in the folders of ``$CABLEROBOTS_LIBRARY_PATH`` then ``$MODELICAPATH``
     (the first of a name wins, as in Modelica's library path)."""
-    environ = os.environ if environ is None else environ
+    variables: Mapping[str, str] = os.environ if environ is None else environ
     found: dict[str, Library] = {}
     for env in PATH_ENVS:
-        for folder in filter(None, environ.get(env, "").split(os.pathsep)):
-            folder = Path(folder)
+        for entry_text in filter(None, variables.get(env, "").split(os.pathsep)):
+            folder = Path(entry_text)
             if not folder.is_dir():
                 continue
             for entry in sorted(folder.iterdir()):

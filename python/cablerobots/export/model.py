@@ -47,6 +47,12 @@ class ScalarVariable:
     nominal: float | None = None
     is_output: bool = False  # a discrete variable that is an output of the model
 
+    def state(self) -> int:
+        """``state_index``, which derivatives have."""
+        if self.state_index is None:
+            raise AssertionError(f"{self.name} is not a derivative: it has no state")
+        return self.state_index
+
 
 @dataclass
 class Assertion:
@@ -76,6 +82,12 @@ class Condition:
     event_time: ca.SX | None = None  # time events: the instant, in parameters
     value: Any = None  # a when-condition of rumoca's condition array kept as such, at the event
 
+    def indicator_expr(self) -> ca.SX:
+        """``indicator``, which state and time events have."""
+        if self.indicator is None:
+            raise AssertionError(f"condition {self.text} ({self.where}) has no indicator")
+        return self.indicator
+
 
 @dataclass
 class EventSystem:
@@ -91,10 +103,16 @@ class EventSystem:
     r_new: ca.SX
     indicators: ca.SX  # of the state-event conditions, in (t, x, u, p, cpx)
     indicator_rates: ca.SX  # their time derivatives in continuous time, in (t, x, u, p, cpx)
+    event_times: ca.SX  # per condition: time event instant / sample start (p, cpx)
+    sample_intervals: ca.SX
     indicator_conditions: list[int] = field(default_factory=list)
-    event_times: ca.SX | None = None  # per condition: time event instant / sample start (p, cpx)
-    sample_intervals: ca.SX | None = None
     d_init: ca.SX | None = None  # d after the initial equations, in (t, u, p, cpx, xs) like x0
+
+    def initial_discrete(self) -> ca.SX:
+        """``d_init``, which the translator sets once the initial equations are solved."""
+        if self.d_init is None:
+            raise AssertionError("the event system's d_init is used before the initial equations set it")
+        return self.d_init
 
     @property
     def n_indicators(self) -> int:

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 _KEYWORDS = {"then", "else", "elseif", "in", "and", "or", "not", "return", "equation", "algorithm",
              "loop", "if", "for", "while", "when", "elsewhen"}
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|'(?:[^'\\]|\\.)*'")
+_NUMBER_OR_SYMBOL = re.compile(r"\d+(?:\.\d*)?(?:[eE][-+]?\d+)?|.", re.DOTALL)
 
 
 def rewrite_end_subscripts(text: str) -> str:
@@ -168,7 +169,8 @@ def _tokens(text: str) -> list[_Token]:
             out.append(_Token(text[i:j + 1], i, j + 1))
             i = j + 1
         else:
-            m = _IDENT.match(text, i) or re.compile(r"\d+(?:\.\d*)?(?:[eE][-+]?\d+)?|.").match(text, i)
+            m = _IDENT.match(text, i) or _NUMBER_OR_SYMBOL.match(text, i)
+            assert m is not None  # `.` matches any one character (DOTALL), and i < n
             out.append(_Token(m.group(0), i, m.end()))
             i = m.end()
     return out
@@ -658,7 +660,7 @@ def _algorithm_statements(tokens: list[_Token], k: int) -> tuple[list[tuple[int,
 def _assigned(tokens: list[_Token], first: int, last: int) -> set[str]:
     """The names the assignments in tokens[first:last + 1] assign to (with any identifier in
     their subscripts: more names only make the rewrite more careful)."""
-    out = set()
+    out: set[str] = set()
     for j in range(first, last):
         if tokens[j].text == ":" and tokens[j + 1].text == "=":  # `:=` is two tokens
             k = j - 1

@@ -171,7 +171,9 @@ def symbolic_lu(n: int, colind: Sequence[int], row: Sequence[int], perm: Sequenc
                 rows[i] |= upper
             for j in _bits(upper):
                 cols[j] |= lower
-    colptr, rowind, diag = [0], [], []
+    colptr: list[int] = [0]
+    rowind: list[int] = []
+    diag: list[int] = []
     for j in range(n):
         members = list(_bits(cols[j]))
         diag.append(len(rowind) + members.index(j))

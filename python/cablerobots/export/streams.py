@@ -26,14 +26,14 @@ FLOW_SUM = "flow sum equation"
 def resolve_actual_stream(dae: dict, flat: dict, sources: SourceMap) -> None:
     """Replace every ``actualStream(c.h)`` of ``dae`` by its if-expression, and every
     ``inStream(c.h)`` rumoca left, by the stream variable it stands for (see above)."""
-    calls = [node for node in _nodes(dae) if _call_name(node) in ("actualStream", "inStream")]
+    calls = [(node, operator) for node in _nodes(dae)
+             if (operator := _call_name(node)) in ("actualStream", "inStream")]
     if not calls:
         return
     variables = flat.get("variables") or {}
     sets = _flow_sets(dae)
-    for node in calls:
+    for node, operator in calls:
         call = node["FunctionCall"]
-        operator = _call_name(node)
         span = call.get("span") or _span(node)
         name, flow, inside = _stream_of(call, operator, variables, sets, sources.locate(span))
         node.clear()
@@ -55,7 +55,7 @@ def _stream_of(call: dict, operator: str, variables: dict, sets: dict[str, list[
     args = call.get("args") or []
     ref = args[0].get("VarRef") if len(args) == 1 and isinstance(args[0], dict) else None
     name = _ref_name(ref) if ref else None
-    if name is None or ref.get("subscripts") or not (variables.get(name) or {}).get("stream"):
+    if ref is None or name is None or ref.get("subscripts") or not (variables.get(name) or {}).get("stream"):
         raise UnsupportedConstructError(
             f"unsupported Modelica construct: {operator}() of an expression that is not a stream variable ({where})")
     parts = split_name(name)
@@ -85,7 +85,8 @@ def _flow_sets(dae: dict) -> dict[str, list[str]]:
     for eq in dae.get("f_x") or []:
         if not str(eq.get("origin") or "").startswith(FLOW_SUM):
             continue
-        members = [_ref_name(n["VarRef"]) for n in _nodes(eq.get("rhs")) if "VarRef" in n]
+        members = [name for n in _nodes(eq.get("rhs"))
+                   if "VarRef" in n and (name := _ref_name(n["VarRef"])) is not None]
         for member in members:
             out[member] = members
     return out

@@ -28,6 +28,7 @@ from .expressions import (
     Array,
     Evaluator,
     TupleValue,
+    Value,
     arr,
     record_of,
     scalars,
@@ -86,6 +87,10 @@ def _dims(entry: dict) -> list[int]:
 
 
 class Translator:
+    # set by _declare_unknowns (build reassigns them after state selection)
+    xs_syms: list[ca.SX]
+    start_exprs: list[Any]
+    z_starts: list[Any]  # start values of the algebraic variables
     """Builds an :class:`OdeModel` from a :class:`FrontEndResult`."""
 
     def __init__(self, front: FrontEndResult):
@@ -151,6 +156,7 @@ class Translator:
                           if (m := re.search(rf"\b(?:model|block|class)\s+{short}\b", text))), "?")
             raise ExportError(f"{self.front.model} has no variable an FMU could carry (no Real, Integer or Boolean "
                               f"variable, parameter or constant) ({where})")
+        event_system: events.EventSystem | None
         if self.state_switching is not None:
             switched = state_sets.build(self._switch_inputs(equations), equations, self.state_switching)
             xdot, z, init, solved, loops = switched.xdot, switched.z, switched.init, switched.solved, switched.loops
@@ -162,7 +168,7 @@ class Translator:
         else:
             names = self._names(DERIVATIVE) + self._names(ALGEBRAIC, OUTPUT) + [s.name() for s in self.internal_syms]
             unknowns = self.xd_syms + self.z_syms + self.internal_syms
-            loops: list[blt.NonlinearLoop] = []
+            loops = []
             solution = blt.solve(equations, unknowns, names, "the model equations",
                                  on_unmatched=lambda e, v: self._explain_singular(equations, e, v, unknowns),
                                  guesses=[0.0] * len(self.xd_syms) + self.z_starts + [0.0] * len(self.internal_syms),
@@ -203,7 +209,7 @@ class Translator:
             return self.init_values, self.init_converged
 
         return state_sets.SwitchInputs(
-            t=self.t, context=self.events, x=self.x_syms, z=self.z_syms, xs=self.xs_syms,
+            t=self.t, context=self.event_context, x=self.x_syms, z=self.z_syms, xs=self.xs_syms,
             start_exprs=self.start_exprs, z_starts=self.z_starts, z_entries=self.z_entries, discrete=self.d_syms,
             has_discrete_equations=bool(self.dae.get("f_z") or self.dae.get("f_m")), variables=self.variables,
             initialise=initialise)
@@ -219,7 +225,7 @@ class Translator:
         self.events = events.EventContext(self.sources, lambda node: self._where_node(node), varying, self.env.get)
         if fc:
             target = fc[0].get("lhs")
-            name = target.get("name") if isinstance(target, dict) else str(target)
+            name = str(target.get("name")) if isinstance(target, dict) else str(target)
             self.events.condition_array = name.split("[")[0]
             self.events.condition_nodes = [events.with_edges(self._when_condition(eq) or eq["rhs"],
                                                              self.events.condition_array) for eq in fc]
@@ -236,7 +242,7 @@ class Translator:
     def _event_inputs(self) -> events.EventInputs:
         evaluator = self._eval
         return events.EventInputs(
-            dae=self.dae, types=self.types, context=self.events, evaluator=evaluator, t=self.t, x=self.x_syms,
+            dae=self.dae, types=self.types, context=self.event_context, evaluator=evaluator, t=self.t, x=self.x_syms,
             xd=self.xd_syms, z=self.z_syms, u=self.u_syms, internal=self.internal_syms, discrete=self.d_syms,
             pre=self.pre_syms, variables=self.variables, derived_equations=self.derived_equations,
             discrete_init=self.discrete_init,
@@ -248,7 +254,8 @@ class Translator:
     def _declare_discrete(self, entries: dict[str, dict]) -> tuple[list, list]:
         """Discrete variables of rumoca's ``z`` and ``m`` (but its condition array): their FMI
         variables, symbols and pre() symbols. Returns (symbols, pre symbols)."""
-        syms, pres = [], []
+        syms: list[ca.SX] = []
+        pres: list[ca.SX] = []
         connectors = set(self.front.flat.get("top_level_connectors") or [])
         for name, entry in entries.items():
             dims = _dims(entry)
@@ -277,7 +284,7 @@ class Translator:
             syms += here
             pres += before
             self.env[name] = np.array(here, dtype=object).reshape(dims) if dims else arr(here[0])
-            self.events.pre_env[name] = np.array(before, dtype=object).reshape(dims) if dims else arr(before[0])
+            self.event_context.pre_env[name] = np.array(before, dtype=object).reshape(dims) if dims else arr(before[0])
         return syms, pres
 
     def _when_condition(self, condition: dict) -> dict | None:
@@ -385,7 +392,7 @@ class Translator:
         for name in entries:
             self._resolve_parameter(name)
 
-    def _binding_lookup(self, name: str) -> Array | None:
+    def _binding_lookup(self, name: str) -> Value | None:
         if name in self.param_value:
             return self.param_value[name]
         if name in self._param_entries:
@@ -488,18 +495,37 @@ class Translator:
         if value.ndim != 0 or (number is not None and number != to_number(folded[()])):
             return folded  # not what rumoca computed: trust rumoca
         if number is None:
+            rumoca_number = to_number(folded[()])
+            if rumoca_number is None:
+                return folded  # no number to check the expression against: trust rumoca
             check = ca.Function("check", [_vec(self.p_syms)], [ca.SX(value[()])])
-            start = [v.start for v in self.variables if v.role == PARAMETER]
-            if not np.isclose(float(check(start)), to_number(folded[()]), rtol=1e-12, atol=0):
+            if not np.isclose(float(check(self._parameter_starts())), rumoca_number, rtol=1e-12, atol=0):
                 return folded
         return value
 
+    def _parameter_starts(self) -> list[float]:
+        """The default values of the parameters p, in their order."""
+        starts = []
+        for v in self.variables:
+            if v.role == PARAMETER:
+                if v.start is None:
+                    raise ExportError(f"parameter {v.name} has no numeric default value")
+                starts.append(v.start)
+        return starts
+
     # -- states, algebraics, inputs --------------------------------------------------------
+    @property
+    def event_context(self) -> events.EventContext:
+        """``events``, which _declare_events made."""
+        if self.events is None:
+            raise AssertionError("the translator's event context is used before _declare_events")
+        return self.events
+
     def _declare_unknowns(self) -> None:
         dae = self.dae
-        self.xs_syms: list[ca.SX] = []
-        self.start_exprs: list[Any] = []
-        self.z_starts: list[Any] = []  # start values of the algebraic variables
+        self.xs_syms = []
+        self.start_exprs = []
+        self.z_starts = []
         start_eval = Evaluator(self._env_lookup, dae.get("functions") or {}, self.sources)
         self._start_eval = start_eval
         states = []
@@ -573,8 +599,9 @@ class Translator:
         inputs = [p] if p.numel() else []
         if ca.depends_on(e, ca.vertcat(self.t, _vec(self.x_syms), _vec(self.z_syms), _vec(self.u_syms))):
             raise UnsupportedConstructError(f"unsupported Modelica construct: a time-varying {what}")
-        values = [[v.start for v in self.variables if v.role == PARAMETER]] if inputs else []
-        return float(ca.Function("default_value", inputs, [e])(*values))
+        if not inputs:  # no parameters: a constant (a Function of no inputs called with () returns a dict)
+            return float(ca.evalf(e))
+        return float(ca.Function("default_value", inputs, [e])(self._parameter_starts()))
 
     def _check_state_types(self, states) -> None:
         for name, entry, _ in states:
@@ -643,7 +670,7 @@ class Translator:
             return [0.0] * count
         return [v if to_number(v) is not None or isinstance(v, ca.SX) else 0.0 for v in scalars(value)]
 
-    def _env_lookup(self, name: str) -> Array | None:
+    def _env_lookup(self, name: str) -> Value | None:
         if self.events is not None:
             value = self.events.lookup(name)
             if value is not None:
@@ -689,7 +716,7 @@ class Translator:
         continuous = {s.name() for s in [self.t] + self.x_syms + self.xd_syms + self.z_syms + self.u_syms}
         self._eval = Evaluator(self._env_lookup, self.dae.get("functions") or {}, self.sources, der=self._der,
                                events=self.events, types=self.declared_types, continuous=continuous)
-        self.events.evaluator = self._eval
+        self.event_context.evaluator = self._eval
         return self._equations(self.dae.get("f_x") or [], self.dae.get("structured_equations") or [],
                                self._eval)
 
@@ -720,7 +747,7 @@ class Translator:
         where = evaluator.where(eq.get("rhs"))
         if eq.get("lhs"):
             target = eq["lhs"]
-            name = target.get("name") if isinstance(target, dict) else target
+            name = str(target.get("name")) if isinstance(target, dict) else str(target)
             lhs = self._lookup_scalarised(name, evaluator, eq)
             rhs = evaluator.eval(eq["rhs"])
             residuals = _residuals(lhs, rhs, origin, where)
@@ -750,6 +777,8 @@ class Translator:
         if body and body.get("op") == "Sub" and "Tuple" in body["lhs"]:
             lhs = evaluator.eval_multi(body["lhs"])
             rhs = evaluator.eval_multi(body["rhs"])
+            if not isinstance(lhs, TupleValue):
+                lhs = TupleValue([lhs])
             if not isinstance(rhs, TupleValue):
                 rhs = TupleValue([rhs])
             out = []
@@ -832,29 +861,42 @@ class Translator:
                 raise UnsupportedConstructError(
                     f"unsupported Modelica construct: index reduction would make {chains[c].syms[k].name()} a state "
                     "(a variable differentiated twice, index 3); the builtin backend keeps only variables as states")
-        new_x, new_xd, new_xs, new_start = [], [], [], []
-        new_z, new_z_starts, new_z_entries = [], [], []
+        new_x: list[ca.SX] = []
+        new_xd: list[ca.SX] = []
+        new_xs: list[ca.SX] = []
+        new_start: list[Any] = []
+        new_z: list[ca.SX] = []
+        new_z_starts: list[Any] = []
+        new_z_entries: list[dict] = []
         for c in range(nx):
             x, xd = chains[c].syms[:2]
             if (c, 0) in states:
-                new_x.append(x), new_xd.append(xd)
-                new_xs.append(self.xs_syms[c]), new_start.append(self.start_exprs[c])
+                new_x.append(x)
+                new_xd.append(xd)
+                new_xs.append(self.xs_syms[c])
+                new_start.append(self.start_exprs[c])
                 continue
             var = by_name[x.name()]
             var.role, var.exact_start, var.index = ALGEBRAIC, False, -1
             self.variables.remove(by_name[f"der({x.name()})"])
             self.demoted_starts[x.name()] = self.start_exprs[c]
-            new_z.append(x), new_z_starts.append(self.start_exprs[c]), new_z_entries.append({})
+            new_z.append(x)
+            new_z_starts.append(self.start_exprs[c])
+            new_z_entries.append({})
         for j, (z, start, entry) in enumerate(zip(self.z_syms, self.z_starts, self.z_entries)):
             c = nx + j
             if (c, 0) in states:
                 var = by_name[z.name()]
                 var.role, var.exact_start = STATE, False
                 self.variables.append(ScalarVariable(f"der({z.name()})", DERIVATIVE, unit=derivative_unit(var.unit)))
-                new_x.append(z), new_xd.append(chains[c].syms[1])
-                new_xs.append(ca.SX.sym(f"start({z.name()})")), new_start.append(start)
+                new_x.append(z)
+                new_xd.append(chains[c].syms[1])
+                new_xs.append(ca.SX.sym(f"start({z.name()})"))
+                new_start.append(start)
             else:
-                new_z.append(z), new_z_starts.append(start), new_z_entries.append(entry)
+                new_z.append(z)
+                new_z_starts.append(start)
+                new_z_entries.append(entry)
         self.x_syms, self.xd_syms, self.xs_syms, self.start_exprs = new_x, new_xd, new_xs, new_start
         self.z_syms, self.z_starts, self.z_entries = new_z, new_z_starts, new_z_entries
         placed = {s.name() for s in new_x + new_xd + new_z}
@@ -887,7 +929,7 @@ class Translator:
             origin = eq.get("origin", "")
             base = origin[len(prefix):] if origin.startswith(prefix) else None
             entry = (self.dae.get("x") or {}).get(base) if base else None
-            if entry is not None:
+            if base and entry is not None:
                 names.update(_scalar_names(base, _dims(entry)))
                 replaced.add(index)
         return names, replaced
@@ -898,7 +940,8 @@ class Translator:
         value = self.env[base]
         if rest:
             value = value[tuple(int(i) - 1 for i in rest[:-1].split(","))]
-        return arr(value)[()]
+        # the element of a 0-d object array (an SX); numpy's stubs type every [()] as an array
+        return arr(value)[()]  # type: ignore[return-value]
 
     def _names(self, *roles: str) -> list[str]:
         """FMU names of the variables of these roles, in the order of their vector."""
@@ -988,7 +1031,7 @@ class Translator:
 
     # -- assertions ------------------------------------------------------------------------
     def _assertions(self, solved: dict[str, ca.SX]) -> list[Assertion]:
-        out = []
+        out: list[Assertion] = []
         asserts = list(self.front.flat.get("assert_equations") or [])
         if not asserts:
             return out
