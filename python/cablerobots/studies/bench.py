@@ -30,6 +30,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import TypedDict
 
 import numpy as np
 import pandas as pd
@@ -51,10 +52,22 @@ CASES = {
     "cosim_1khz": ("CABLAR closed loop", "CABLAR 1 kHz closed loop through FMU2Slave"),
     "scipy_reference": ("CABLAR Table 4", "numpy CABLAR model, scipy BDF (sparse), against the FMU in CS"),
 }
+
+
+class BenchSettings(TypedDict):
+    """The options of a full or quick benchmark (SETTINGS)."""
+
+    cs_horizon_s: float
+    me_horizon_s: float
+    scipy_horizon_s: float
+    nelm: list[int]
+    sag_accuracy: bool
+
+
 # scipy_horizon_s: with its structural sparsity pattern the numpy/scipy model does the first 10 s
 # of Table 4 in a few CPU minutes (BDF, ~31 000 steps of ~0.3 ms on the stiff cable modes;
 # 0.5 s: 16 s, 2 s: 45-70 s), the FMU over the same 10 s in a few seconds.
-SETTINGS = {
+SETTINGS: dict[str, BenchSettings] = {
     "full": {"cs_horizon_s": 70.0, "me_horizon_s": 10.0, "scipy_horizon_s": 10.0,
              "nelm": [1, 2, 5, 10, 20, 50], "sag_accuracy": True},
     "quick": {"cs_horizon_s": 5.0, "me_horizon_s": 0.5, "scipy_horizon_s": 0.5,
@@ -93,7 +106,7 @@ def _model_info(fmu: Path) -> dict:
                     (int(v) for v in values)))
 
 
-def _case(name: str, fmu_dir: Path, work: Path, options: dict | None = None) -> dict:
+def _case(name: str, fmu_dir: Path, work: Path, options: BenchSettings | None = None) -> dict:
     """Runs one case in this process; returns its measurements."""
     from ..export import ensure_fmu, export_fmu_report
     from ..fmu.simulation import simulate  # fmpy is heavy (~0.4 s) and the CLI imports every study
@@ -151,7 +164,7 @@ def _case(name: str, fmu_dir: Path, work: Path, options: dict | None = None) -> 
 
         rule = StiffnessRule.series if name.endswith("series") else StiffnessRule.paper
         mode = "me" if name == "cablar_me" else "cs"
-        horizon = options["me_horizon_s" if mode == "me" else "cs_horizon_s"]
+        horizon = options["me_horizon_s"] if mode == "me" else options["cs_horizon_s"]
         fmu = cablar_fmu(rule=rule, fmu_dir=fmu_dir)
         trajectory, commands = _cablar_inputs(rule)
         started, cpu = time.perf_counter(), _cpu_s()
@@ -225,7 +238,7 @@ def _scipy_reference(fmu: Path, horizon: float) -> dict:
             **{f"deviation_{k}": v for k, v in deviation.items()}, "agrees_with_fmu": agrees}
 
 
-def _in_subprocess(name: str, fmu_dir: Path, work: Path, options: dict) -> dict:
+def _in_subprocess(name: str, fmu_dir: Path, work: Path, options: BenchSettings) -> dict:
     code = ("import json, sys; from pathlib import Path; from cablerobots.studies.bench import _case; "
             f"print(json.dumps(_case({name!r}, Path({str(fmu_dir)!r}), Path({str(work)!r}), "
             f"json.loads({json.dumps(options)!r}))))")
@@ -356,7 +369,7 @@ def run(out: Path | str = "results/bench", fmu_dir: Path | str | None = None, re
     return table, summary(table, quick)
 
 
-def _run_cases(out: Path, fmu_dir: Path, planned: list[str], repeat: int, options: dict,
+def _run_cases(out: Path, fmu_dir: Path, planned: list[str], repeat: int, options: BenchSettings,
                quick: bool) -> tuple[dict[str, str], pd.DataFrame]:
     """The cases one after the other, bench.csv and bench.json rewritten in ``out`` after each,
     bench.png at the end: the failed cases (name: reason) and the table of the others."""
