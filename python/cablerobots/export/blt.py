@@ -232,4 +232,7 @@ def solve(
         for var_index, value in zip(block.unknowns, values):
             solution[var_index] = value
             known[unknowns[var_index].name()] = value
-    return [s for s in solution]  # type: ignore[misc]
+    solved = [s for s in solution if s is not None]
+    if len(solved) != len(solution):
+        raise AssertionError("the block decomposition left an unknown unsolved")
+    return solved

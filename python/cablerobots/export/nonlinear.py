@@ -69,7 +69,10 @@ def solve_block(residuals: list[ca.SX], unknowns: list[ca.SX], guesses: list) ->
         solution[j] = value[k]
     for j, expr in inner.items():
         solution[j] = ca.substitute(expr, v, value)
-    return NonlinearSolution(solution, converged, len(torn))  # type: ignore[arg-type]
+    solved = [s for s in solution if s is not None]
+    if len(solved) != len(unknowns):
+        raise AssertionError("a nonlinear loop left an unknown unsolved (torn and inner do not cover it)")
+    return NonlinearSolution(solved, converged, len(torn))
 
 
 def _newton(g: ca.SX, jac: ca.SX, v: ca.SX, guess: ca.SX) -> tuple[ca.SX, ca.SX]:
