@@ -70,16 +70,17 @@ class StudyAdapter(ABC):
         return checked
 
     @abstractmethod
-    def build(self, structure: dict[str, int], fmu_dir: Path | str | None, backend: str,
+    def build(self, structure: dict[str, int | str], fmu_dir: Path | str | None, backend: str,
               progress=None) -> Path:
         """The FMU of one structure, built when missing or stale."""
 
-    def prepare(self, fmu: Path, structure: dict[str, int]) -> Any:
+    def prepare(self, fmu: Path, structure: dict[str, int | str]) -> Any:
         """What every run of this build shares (computed once, shipped with the FMU)."""
         return None
 
     @abstractmethod
-    def run(self, fmu: Path, context: Any, structure: dict[str, int], values: dict[str, float]) -> dict[str, float]:
+    def run(self, fmu: Path, context: Any, structure: dict[str, int | str],
+            values: dict[str, float]) -> dict[str, float]:
         """One run with ``values`` as start values; its metrics."""
 
 

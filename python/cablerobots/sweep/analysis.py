@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -34,7 +35,7 @@ BINS = 5  # of a range in the figures: the mean and spread of the metric in each
 def numeric(frame: pd.DataFrame, p: ParameterSpec) -> np.ndarray:
     """The column of ``p`` as numbers: its values, or for a list of names their positions in it."""
     if p.is_names:
-        return frame[p.name].map({name: float(k) for k, name in enumerate(p.values)}).to_numpy(dtype=float)
+        return frame[p.name].map({name: float(k) for k, name in enumerate(p.choices)}).to_numpy(dtype=float)
     return frame[p.name].to_numpy(dtype=float)
 
 
@@ -51,7 +52,8 @@ def _design(frame: pd.DataFrame, parameters: Sequence[ParameterSpec]) -> tuple[l
 
 def _span(p: ParameterSpec, x: np.ndarray) -> float:
     if p.is_range:
-        return math.log(p.high / p.low) if p.scale == "log" else p.high - p.low
+        low, high = p.bounds
+        return math.log(high / low) if p.scale == "log" else high - low
     return float(np.ptp(x))
 
 
@@ -63,7 +65,7 @@ def sensitivity(frame: pd.DataFrame, parameters: Sequence[ParameterSpec], metric
     rows = frame[np.isfinite(y_all)]
     y = rows[metric].to_numpy(dtype=float)
     used, x = _design(rows, parameters)
-    result = {"runs": int(len(y)), "model": None, "r2": None, "parameters": {}, "ranking": []}
+    result: dict[str, Any] = {"runs": int(len(y)), "model": None, "r2": None, "parameters": {}, "ranking": []}
     if not used or len(y) < 2:
         return result
     sx, sy = x.std(axis=0), y.std()
@@ -144,7 +146,7 @@ def plot_metric(frame: pd.DataFrame, parameters: Sequence[ParameterSpec], metric
         ax.set_title(f"{p.name}: effect {effect:+.3g}" if effect is not None else p.name, fontsize=9)
         ax.set_xlabel(p.name)
         if p.is_names:
-            ax.set_xticks(range(len(p.values)), p.values)
+            ax.set_xticks(range(len(p.choices)), p.choices)
         else:
             ax.xaxis.set_major_locator(MaxNLocator(4))  # long tick labels (0.01345) must not overlap
         ax.grid(alpha=0.3)

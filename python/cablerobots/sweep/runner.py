@@ -45,7 +45,7 @@ def structures(spec: SweepSpec, adapter: StudyAdapter, plan: pd.DataFrame) -> tu
         if spec.parameter(name).is_range:
             raise InputError(f"{spec.path.name}: parameter {name} is structural (a constant of the FMU: one build "
                              f"per value): give {name} = {{ values = [...] }}, not a range")
-        for value in spec.parameter(name).values:
+        for value in spec.parameter(name).choices:
             adapter.check_structure({name: value}, spec.path.name)
     if not names:
         return names, pd.Series(0, index=plan.index)

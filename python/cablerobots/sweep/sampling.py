@@ -40,7 +40,9 @@ def sample_runs(spec: SweepSpec) -> pd.DataFrame:
     return frame
 
 
-def _unit_cube(method: str, samples: int, dimensions: int, seed: int) -> np.ndarray:
+def _unit_cube(method: str, samples: int | None, dimensions: int, seed: int | None) -> np.ndarray:
+    if samples is None:
+        raise ValueError(f"method {method!r} needs samples")
     if method == "lhs":
         from scipy.stats import qmc
 
@@ -50,12 +52,14 @@ def _unit_cube(method: str, samples: int, dimensions: int, seed: int) -> np.ndar
 
 def _from_unit(parameter: ParameterSpec, u: np.ndarray) -> list:
     if parameter.is_range:
+        low, high = parameter.bounds
         if parameter.scale == "log":
-            low, high = math.log(parameter.low), math.log(parameter.high)
-            return list(np.exp(low + (high - low) * u))
-        return list(parameter.low + (parameter.high - parameter.low) * u)
-    picks = np.minimum((u * len(parameter.values)).astype(int), len(parameter.values) - 1)
-    return [parameter.values[k] for k in picks]
+            log_low, log_high = math.log(low), math.log(high)
+            return list(np.exp(log_low + (log_high - log_low) * u))
+        return list(low + (high - low) * u)
+    choices = parameter.choices
+    picks = np.minimum((u * len(choices)).astype(int), len(choices) - 1)
+    return [choices[k] for k in picks]
 
 
 def _column(values: list) -> np.ndarray:

@@ -41,6 +41,20 @@ class ParameterSpec:
         return self.values is None
 
     @property
+    def bounds(self) -> tuple[float, float]:
+        """(low, high) of a range (a list of values has none)."""
+        if self.low is None or self.high is None:
+            raise ValueError(f"parameter {self.name} is a list of values, not a range")
+        return self.low, self.high
+
+    @property
+    def choices(self) -> tuple[float | int | str, ...]:
+        """The values of a list (a range has none)."""
+        if self.values is None:
+            raise ValueError(f"parameter {self.name} is a range, not a list of values")
+        return self.values
+
+    @property
     def is_names(self) -> bool:
         """A list of names (``stiffnessRule = { values = ["paper", "series"] }``), not numbers."""
         return self.values is not None and isinstance(self.values[0], str)
@@ -49,7 +63,7 @@ class ParameterSpec:
         if self.is_range:
             return {"min": self.low, "max": self.high, "scale": self.scale,
                     **({"levels": self.levels} if self.levels else {})}
-        return {"values": list(self.values)}
+        return {"values": list(self.choices)}
 
 
 @dataclass(frozen=True)
@@ -147,15 +161,18 @@ def parse_spec(data: dict[str, Any], path: Path) -> SweepSpec:
     return spec
 
 
-def grid_values(parameter: ParameterSpec, levels: int | None) -> list[float | int]:
+def grid_values(parameter: ParameterSpec, levels: int | None) -> list[float | int | str]:
     """The values a grid takes of ``parameter``: its list, or ``levels`` points of its range."""
     if not parameter.is_range:
-        return list(parameter.values)
+        return list(parameter.choices)
     count = parameter.levels or levels
+    if count is None:
+        raise ValueError(f"parameter {parameter.name}: a range in a grid needs levels")
+    low, high = parameter.bounds
     if parameter.scale == "log":
-        ratio = parameter.high / parameter.low
-        return [parameter.low * ratio ** (k / (count - 1)) for k in range(count)]
-    return [parameter.low + (parameter.high - parameter.low) * k / (count - 1) for k in range(count)]
+        ratio = high / low
+        return [low * ratio ** (k / (count - 1)) for k in range(count)]
+    return [low + (high - low) * k / (count - 1) for k in range(count)]
 
 
 def _parameter(name: str, value: Any, where: str, method: str, levels: int | None) -> ParameterSpec:

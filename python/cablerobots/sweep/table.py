@@ -18,6 +18,7 @@ import json
 import shutil
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -89,7 +90,7 @@ class RunTable:
 
     def record(self, outcome: Outcome) -> None:
         planned = self.plan.loc[outcome.run]
-        row = {RUN: int(outcome.run)}
+        row: dict[str, Any] = {RUN: int(outcome.run)}
         row.update({p: planned[p] for p in self.parameters})
         row.update({m: float(outcome.metrics.get(m, np.nan)) for m in self.metrics})
         row.update({STATUS: outcome.status, ERROR: outcome.error, TIME: float(outcome.time_s)})

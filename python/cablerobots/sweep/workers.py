@@ -20,11 +20,14 @@ from collections import Counter
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import CableRobotsError, ClusterUnavailableError, InputError
 from ..output import atomic_path
 from .adapters import StudyAdapter
+
+if TYPE_CHECKING:
+    from concurrent.futures import ProcessPoolExecutor
 
 DASK_CONNECT_TIMEOUT_S = 5.0
 
@@ -35,14 +38,14 @@ class ShippedBuild:
     what its runs share (the adapter's ``prepare``)."""
 
     index: int
-    structure: dict[str, int]
+    structure: dict[str, int | str]
     fmu_name: str
     digest: str
     content: bytes = field(repr=False)
     context: Any = field(default=None, repr=False)
 
     @classmethod
-    def of(cls, index: int, structure: dict[str, int], fmu: Path, context: Any) -> ShippedBuild:
+    def of(cls, index: int, structure: dict[str, int | str], fmu: Path, context: Any) -> ShippedBuild:
         content = Path(fmu).read_bytes()
         return cls(index, dict(structure), Path(fmu).name, hashlib.sha256(content).hexdigest(), content, context)
 
@@ -170,12 +173,12 @@ class LocalProcesses(Executor):
         self.workers = workers
         self.description = {"kind": "local processes", "workers": workers}
         self._folder = tempfile.TemporaryDirectory(prefix="cablerobots-sweep-")
-        self._pool = None
+        self._pool: ProcessPoolExecutor | None = None
 
     def start(self, adapter, builds) -> None:
         self.adapter, self.builds = adapter, list(builds)
 
-    def _new_pool(self, workers: int):
+    def _new_pool(self, workers: int) -> ProcessPoolExecutor:
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor
 
@@ -184,7 +187,7 @@ class LocalProcesses(Executor):
                                    initargs=(self.adapter, self.builds, self._folder.name))
 
     def run(self, tasks) -> Iterator[Outcome]:
-        queue, breaks = list(tasks), Counter()
+        queue, breaks = list(tasks), Counter[int]()
         while queue:
             together = [t for t in queue if breaks[t.run] < 2]
             batches = [(together, self.workers)] if together else []
@@ -207,8 +210,8 @@ class LocalProcesses(Executor):
         from concurrent.futures import as_completed
         from concurrent.futures.process import BrokenProcessPool
 
-        self._pool = self._new_pool(min(workers, len(batch)))
-        futures = {self._pool.submit(_run_in_local_worker, task): task for task in batch}
+        pool = self._pool = self._new_pool(min(workers, len(batch)))
+        futures = {pool.submit(_run_in_local_worker, task): task for task in batch}
         lost, interrupted = [], []
         try:
             for future in as_completed(futures):
@@ -224,7 +227,7 @@ class LocalProcesses(Executor):
         finally:
             for future in futures:
                 future.cancel()
-        self._pool.shutdown(wait=True)
+        pool.shutdown(wait=True)
         self._pool = None
         return lost, interrupted
 
