@@ -52,7 +52,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from itertools import combinations, product
-from typing import Literal
+from typing import Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -107,9 +107,11 @@ class Distribution:
 # --------------------------------------------------------------------------------------
 # input checks
 # --------------------------------------------------------------------------------------
-def _check_method(method: str) -> None:
-    if method not in TENSION_METHODS:
-        raise InputError(f"unknown tension method {method!r}: choose one of {', '.join(TENSION_METHODS)}")
+def as_tension_method(name: str) -> TensionMethod:
+    """``name`` as a :data:`TensionMethod`; an unknown one is refused, naming the known ones."""
+    if name not in TENSION_METHODS:
+        raise InputError(f"unknown tension method {name!r}: choose one of {', '.join(TENSION_METHODS)}")
+    return cast(TensionMethod, name)
 
 
 def _as_problem(structure_matrices: ArrayLike, wrenches: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
@@ -404,7 +406,7 @@ def distribute_many(
     -------
     Distribution
     """
-    _check_method(method)
+    as_tension_method(method)
     a, w = _as_problem(structure_matrices, wrenches)
     m, _, n = a.shape
     low, high = _as_bounds(t_min_n, t_max_n, n)

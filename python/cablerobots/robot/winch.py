@@ -42,7 +42,7 @@ from cablerobots.robot.geometry import (
 )
 from cablerobots.robot.kinematics import _short_cable_message, inverse_kinematics_many, short_cable
 from cablerobots.robot.tension import _robot_bounds, required_wrenches, solve_tensions_many
-from cablerobots.robot.tension_methods import _check_method, distribute_many
+from cablerobots.robot.tension_methods import as_tension_method, distribute_many
 from cablerobots.robot.trajectory import Trajectory
 from cablerobots.stiffness import StiffnessRule, stiffness_factor
 
@@ -205,7 +205,7 @@ def feedforward_commands(
     InputError
         If a sampled pose is unreachable (the message names the pose) or a parameter is bad.
     """
-    _check_method(method)
+    as_tension_method(method)
     robot = robot_or_cablar(robot)
     nelm = robot.cable.n_elm if nelm is None else nelm
     rule = robot.cable.stiffness_rule if rule is None else rule
@@ -253,5 +253,6 @@ def _distributed(method: str, positions_m: np.ndarray, rpy_rad: np.ndarray, robo
                                  motion["angular_velocity_rad_s"], motion["angular_acceleration_rad_s2"],
                                  rotation=states.rotation)
     low, high = _robot_bounds(robot, t_min_n, t_max_n)
-    found = distribute_many(method, states.structure_matrix, wrenches, low, high, positions_m=states.position_m)
+    found = distribute_many(as_tension_method(method), states.structure_matrix, wrenches, low, high,
+                            positions_m=states.position_m)
     return states.lengths_m, found.tensions_n

@@ -49,7 +49,7 @@ from numpy.typing import ArrayLike
 from cablerobots.errors import InputError
 from cablerobots.robot.geometry import GRAVITY_M_S2, rotation_from_rpy
 from cablerobots.robot.kinematics import _MIN_CABLE_LENGTH_M, structure_matrix
-from cablerobots.robot.tension_methods import TensionMethod, _check_method, distribute_many
+from cablerobots.robot.tension_methods import TensionMethod, as_tension_method, distribute_many
 from cablerobots.robot.wrench_sets import (
     DEFAULT_CHARACTERISTIC_LENGTH_M,
     Margins,
@@ -390,7 +390,7 @@ def evaluate_workspace(
     if kind not in WORKSPACE_KINDS:
         raise InputError(f"unknown workspace kind {kind!r}: choose one of {', '.join(WORKSPACE_KINDS)}")
     if method is not None:
-        _check_method(method)
+        as_tension_method(method)
     positions = _points(positions_m, "platform positions")
     m = positions.shape[0]
     rotations = pose_rotations(m, rpy_rad, rotation)

@@ -36,6 +36,7 @@ from ..library import FMUS_HELP, add_backend_argument
 from ..robot.controller import PoseController
 from ..robot.geometry import NOMINAL_PLANE_X_M
 from ..robot.robot_file import cablar
+from ..robot.tension_methods import as_tension_method
 from ..robot.trajectory import Trajectory
 from ..stiffness import NAMES as STIFFNESS_RULES
 from ..stiffness import StiffnessRule
@@ -220,7 +221,7 @@ def run(trajectory_file: Path | str | None = None, rule: StiffnessRule | str = S
     if animate:
         check_animation_options(speed, video)
     nelm = element_count(nelm)
-    study.check_tension_method(tension_method)
+    as_tension_method(tension_method)  # refused before any run
     trajectory = load_trajectory(trajectory_file)
     sample_t = np.linspace(0.0, trajectory.total_duration_s,
                            int(round(trajectory.total_duration_s * FEEDFORWARD_RATE_HZ)) + 1)

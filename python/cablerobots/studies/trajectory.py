@@ -41,7 +41,7 @@ from ..robot.cable_robot import CableRobot
 from ..robot.controller import PoseController
 from ..robot.kinematics import inverse_kinematics_many
 from ..robot.robot_file import bundled_trajectory, parse_robot, robot_text
-from ..robot.tension_methods import TENSION_METHODS
+from ..robot.tension_methods import TENSION_METHODS, as_tension_method
 from ..robot.trajectory import Trajectory
 from ..stiffness import NAMES as STIFFNESS_RULES
 from ..stiffness import StiffnessRule
@@ -163,19 +163,13 @@ def study_feedforward(robot: CableRobot, trajectory: Trajectory, nelm: int, rule
     """The commands of a run and the floor they were distributed above: (1 + FLOOR_MARGIN) times the
     robot's floor where every pose allows it, else the floor itself (the bounds decide what is
     reachable; the margin only keeps the simulated tensions off the floor)."""
-    check_tension_method(tension_method)
+    as_tension_method(tension_method)  # refused before any run
     margin = FLOOR_MARGIN * robot.tension_min_n
     try:
         return (feedforward(robot, trajectory, nelm, rule, floor_margin_n=margin, tension_method=tension_method),
                 robot.tension_min_n + margin)
     except InputError:
         return feedforward(robot, trajectory, nelm, rule, tension_method=tension_method), robot.tension_min_n
-
-
-def check_tension_method(method: str) -> None:
-    """Refuse an unknown tension distribution method, naming the known ones (before any run)."""
-    if method not in TENSION_METHODS:
-        raise InputError(f"unknown tension method {method!r}: choose one of {', '.join(TENSION_METHODS)}")
 
 
 def progress_bar(total_s: float, label: str):

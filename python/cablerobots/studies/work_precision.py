@@ -186,7 +186,7 @@ def summary(table: pd.DataFrame) -> dict:
     """The work-precision part of bench.json: the accuracy, the reference, the loosest
     tolerance meeting it per solver and the cost there, and the points."""
     chosen = loosest_meeting_accuracy(table)
-    at_accuracy = {}
+    at_accuracy: dict[str, dict[str, float] | None] = {}
     for solver, rtol in chosen.items():
         if rtol is None:
             at_accuracy[solver] = None

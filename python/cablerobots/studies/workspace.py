@@ -24,6 +24,7 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import pandas as pd
@@ -32,16 +33,18 @@ from ..errors import InputError
 from ..robot.cable_robot import CableRobot
 from ..robot.interference import attachment_box, straight_cable_interference
 from ..robot.robot_file import bundled_trajectory, parse_robot, robot_text
+from ..robot.tension_methods import TensionMethod, as_tension_method
 from ..robot.trajectory import Trajectory
 from ..robot.workspace import (
     WORKSPACE_KINDS,
+    WorkspaceKind,
     WorkspaceResult,
     anchor_box,
     evaluate_workspace,
     pose_rotations,
     position_grid,
 )
-from .trajectory import add_tension_method_argument, check_tension_method
+from .trajectory import add_tension_method_argument
 
 AXES = ("x", "y", "z")
 #: Grids larger than this are refused unless forced.
@@ -58,14 +61,14 @@ _INTERFERENCE_CHUNK = 8192
 class WorkspaceSettings:
     """What to compute, checked (:func:`settings`)."""
 
-    kind: str
+    kind: WorkspaceKind
     rpy_deg: np.ndarray
     external_wrench: np.ndarray | None
     lower_m: np.ndarray
     upper_m: np.ndarray
     step_m: float
     slices: dict[str, float]
-    method: str
+    method: TensionMethod
     interference: bool
 
 
@@ -80,10 +83,13 @@ class WorkspaceRun:
 # --------------------------------------------------------------------------------------
 # input
 # --------------------------------------------------------------------------------------
-def parse_numbers(text: str | None, count: int, what: str) -> np.ndarray | None:
-    """``"a,b,c"`` -> array of ``count`` finite numbers; None for None."""
-    if text is None:
-        return None
+def optional_numbers(text: str | None, count: int, what: str) -> np.ndarray | None:
+    """:func:`parse_numbers` of ``text``; None for None."""
+    return None if text is None else parse_numbers(text, count, what)
+
+
+def parse_numbers(text: str, count: int, what: str) -> np.ndarray:
+    """``"a,b,c"`` -> array of ``count`` finite numbers."""
     parts = [p.strip() for p in str(text).split(",")]
     try:
         values = np.array([float(p) for p in parts])
@@ -129,13 +135,14 @@ def settings(robot: CableRobot, *, kind: str = "wrench-feasible", orientation: s
     """The study's settings from the command line's text, every problem an :class:`InputError`."""
     if kind not in WORKSPACE_KINDS:
         raise InputError(f"unknown workspace kind {kind!r}: choose one of {', '.join(WORKSPACE_KINDS)}")
-    check_tension_method(tension_method)
-    rpy = parse_numbers(orientation, 3, "--orientation (roll,pitch,yaw in deg)")
+    checked_kind = cast(WorkspaceKind, kind)
+    method = as_tension_method(tension_method)
+    rpy = optional_numbers(orientation, 3, "--orientation (roll,pitch,yaw in deg)")
     rpy = np.zeros(3) if rpy is None else rpy
     if np.any(np.abs(rpy) > 180.0) or abs(rpy[1]) >= 90.0:
         raise InputError(f"--orientation {orientation}: roll and yaw must lie in -180 .. 180 deg and "
                          "pitch strictly between -90 and 90 deg")
-    external = parse_numbers(wrench, 6, "--wrench (Fx,Fy,Fz in N, Mx,My,Mz in N m)")
+    external = optional_numbers(wrench, 6, "--wrench (Fx,Fy,Fz in N, Mx,My,Mz in N m)")
     if external is not None and kind != "wrench-feasible":
         raise InputError(f"--wrench applies to the wrench-feasible workspace, not to --kind {kind}")
     if box is None:
@@ -154,8 +161,8 @@ def settings(robot: CableRobot, *, kind: str = "wrench-feasible", orientation: s
     if points > MAX_GRID_POINTS and not force:
         raise InputError(f"the grid has {points:.3g} poses, more than {MAX_GRID_POINTS:.0e}: use a larger "
                          "--step, a --slice or a smaller --box, or --force")
-    return WorkspaceSettings(kind=kind, rpy_deg=rpy, external_wrench=external, lower_m=np.asarray(lower, float),
-                             upper_m=np.asarray(upper, float), step_m=float(step_m), slices=cut, method=tension_method,
+    return WorkspaceSettings(kind=checked_kind, rpy_deg=rpy, external_wrench=external, lower_m=np.asarray(lower, float),
+                             upper_m=np.asarray(upper, float), step_m=float(step_m), slices=cut, method=method,
                              interference=interference)
 
 
