@@ -36,6 +36,7 @@ import pandas as pd
 
 from ..library import FMUS_HELP, resolve_fmu_dir
 from ..stiffness import StiffnessRule
+from . import build_bench
 
 # name -> (group, description); sag_nelm_<n> cases are made by _sweep
 CASES = {
@@ -50,6 +51,7 @@ CASES = {
     "cablar_me": ("CABLAR Table 4", "CABLAR Table 4, ME through fmpy's CVode"),
     "cosim_1khz": ("CABLAR closed loop", "CABLAR 1 kHz closed loop through FMU2Slave"),
     "scipy_reference": ("CABLAR Table 4", "numpy CABLAR model, scipy BDF (sparse), against the FMU in CS"),
+    **build_bench.CASES,  # build_<nCables>x<nElm>: cold builds against robot size
 }
 # scipy_horizon_s: with its structural sparsity pattern the numpy/scipy model does the first 10 s
 # of Table 4 in a few CPU minutes (BDF, ~31 000 steps of ~0.3 ms on the stiff cable modes;
@@ -101,6 +103,8 @@ def _case(name: str, fmu_dir: Path, work: Path, options: dict | None = None) -> 
     from .cablar import cablar_fmu
 
     options = options or SETTINGS["full"]
+    if name in build_bench.CASES:
+        return build_bench.measure(name, work)
     library = default_library()
     stats = Path(tempfile.mkdtemp(prefix="cablerobots-bench-")) / "solver.jsonl"
     os.environ["CABLEROBOTS_SOLVER_STATS"] = str(stats)
@@ -280,6 +284,7 @@ def summary(table: pd.DataFrame, quick: bool) -> dict:
         "real_time_factor_me": rtf("cablar_me"),
         "real_time_factor_cosim_1khz": rtf("cosim_1khz"),
         "build_time_s": build,
+        **build_bench.summary(by),
         "speedup_vs_scipy": None if scipy_row is None else float(scipy_row["speedup_vs_scipy"]),
         "scipy_cross_check": None if scipy_row is None or "agrees_with_fmu" not in scipy_row else {
             "agrees": bool(scipy_row["agrees_with_fmu"]), "limits": SCIPY_AGREEMENT,
@@ -369,7 +374,7 @@ def _run_cases(out: Path, fmu_dir: Path, planned: list[str], repeat: int, option
     _write(out, table, quick, planned, failed)  # an empty, incomplete bench.json from the start
     for name in planned:
         group, description = _describe(name)
-        times = 1 if name.startswith("export_") or name == "scipy_reference" else repeat
+        times = 1 if name.startswith(("export_", "build_")) or name == "scipy_reference" else repeat
         measured = []
         try:
             for k in range(times):
