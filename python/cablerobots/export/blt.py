@@ -177,11 +177,15 @@ def solve(
     for block in sort_blocks(rows, assignment):
         residuals = [equations[e].residual for e in block.equations]
         block_vars = [unknowns[v] for v in block.unknowns]
-        residual = ca.vertcat(*residuals)
+        # every CasADi call from Python costs tens of microseconds and most blocks are one
+        # equation: a single scalar is not stacked (vertcat of one is the same expression)
+        residual = residuals[0] if len(residuals) == 1 else ca.vertcat(*residuals)
         used = [s for s in ca.symvar(residual) if s.name() in known]
-        if used:
+        if len(used) == 1:
+            residual = ca.substitute(residual, used[0], known[used[0].name()])
+        elif used:
             residual = ca.substitute(residual, ca.vertcat(*used), ca.vertcat(*[known[s.name()] for s in used]))
-        v = ca.vertcat(*block_vars)
+        v = block_vars[0] if len(block_vars) == 1 else ca.vertcat(*block_vars)
         jac = ca.jacobian(residual, v)
         if ca.depends_on(jac, v):
             values = _nonlinear_block([residual[i] for i in range(residual.numel())],
