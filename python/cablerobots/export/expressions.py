@@ -18,7 +18,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ExportError, UnsupportedConstructError
-from .frontend import SourceMap
+from .source_map import SourceMap
 
 Array = np.ndarray
 # what an expression evaluates to: an array (numbers, SX, strings) or a record

@@ -5,7 +5,7 @@ everything after the flat DAE is ours (see :mod:`cablerobots.export.translate`).
 rumoca reads the libraries rewritten around its limits, from the cache of
 :mod:`.libraries` (each library in a folder of its own: rumoca reads every sibling file).
 Spans in rumoca's output are byte offsets into a source identified by a hash;
-:class:`SourceMap` turns them back into ``file:line`` of the user's files.
+:class:`.source_map.SourceMap` turns them back into ``file:line`` of the user's files.
 """
 
 from __future__ import annotations
@@ -14,13 +14,14 @@ import os
 import re
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from ..errors import CableRobotsError, ExportError, InputError
 from . import frontend_checks, inner_outer, streams
 from .libraries import PreparedLibraries, as_library_list, libraries_for, library_entry, prepare
+from .source_map import SourceMap
 
 RUMOCA_VERSION = "0.9.13"
 
@@ -33,74 +34,6 @@ class Experiment:
     stop_time: float | None = None
     tolerance: float | None = None
     interval: float | None = None
-
-
-@dataclass
-class SourceMap:
-    """Maps rumoca spans (source hash, byte offsets) to ``path:line`` in the user's files."""
-
-    files: dict[Path, str]  # original path -> text
-    by_hash: dict[int, Path] = field(default_factory=dict)
-
-    def file_of(self, span: dict, hint: str | None = None) -> Path | None:
-        """The user's file a span lies in, where it is known."""
-        return self._file(span, hint) if isinstance(span, dict) and "start" in span else None
-
-    def _file(self, span: dict, hint: str | None = None) -> Path | None:
-        source = span.get("source")
-        path = self.by_hash.get(source) if isinstance(source, int) else None
-        if path is None and len(self.files) == 1:
-            path = next(iter(self.files))  # a single file: every span is in it
-        return path or self._guess(span, hint)
-
-    def locate(self, span: dict | None, hint: str | None = None) -> str:
-        """``file:line`` of a span, or ``'?'`` where rumoca gave none.
-
-        ``hint`` (an identifier that must occur in the spanned text) resolves spans whose
-        source hash no token of the flat model named.
-        """
-        if not isinstance(span, dict) or "start" not in span:
-            return "?"
-        path = self._file(span, hint)
-        if path is None:
-            return "?"
-        text = self.files[path]
-        line = text.count("\n", 0, min(span["start"], len(text))) + 1
-        return f"{path.name}:{line}"
-
-    def text(self, span: dict | None) -> str | None:
-        """The source text a span covers, where its file is known."""
-        if not isinstance(span, dict):
-            return None
-        path = self._file(span)
-        if path is None:
-            return None
-        return self.files[path][span["start"]:span["end"]]
-
-    def preceding(self, span: dict | None, limit: int = 200) -> str | None:
-        """Up to ``limit`` characters of source text just before a span."""
-        if not isinstance(span, dict) or "start" not in span:
-            return None
-        path = self._file(span)
-        if path is None:
-            return None
-        return self.files[path][max(0, span["start"] - limit):span["start"]]
-
-    def following(self, span: dict | None, limit: int = 20000) -> str | None:
-        """Up to ``limit`` characters of source text just after a span."""
-        if not isinstance(span, dict) or "end" not in span:
-            return None
-        path = self._file(span)
-        if path is None:
-            return None
-        return self.files[path][span["end"]:span["end"] + limit]
-
-    def _guess(self, span: dict, hint: str | None) -> Path | None:
-        candidates = [p for p, t in self.files.items() if len(t) >= span["end"]]
-        if hint:
-            key = hint.split(".")[-1].split("[")[0]
-            candidates = [p for p in candidates if key in self.files[p][span["start"]:span["end"]]]
-        return candidates[0] if len(candidates) == 1 else None
 
 
 @dataclass

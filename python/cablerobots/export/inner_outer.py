@@ -19,13 +19,11 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from ..errors import UnsupportedConstructError
+from .source_map import SourceMap
 from .source_rewrite import INNER_SUFFIX, InnerOuterDeclaration
-
-if TYPE_CHECKING:
-    from .frontend import SourceMap
 
 PRE_PREFIX = "__pre__."  # rumoca's name of pre(v) (as in events.py)
 _DAE_VARIABLES = ("x", "y", "u", "w", "p", "constants", "z", "m")

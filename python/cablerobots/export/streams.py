@@ -12,13 +12,11 @@ rumoca's flow-sum equation). Connection sets of more connectors (mixing) are ref
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from ..errors import UnsupportedConstructError
 from .inner_outer import split_name
-
-if TYPE_CHECKING:
-    from .frontend import SourceMap
+from .source_map import SourceMap
 
 FLOW_SUM = "flow sum equation"
 
