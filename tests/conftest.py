@@ -15,7 +15,7 @@ import pytest
 # Plain assert in the shared helpers reports its operands, as in the tests.
 pytest.register_assert_rewrite("tests.support")
 
-from cablerobots.export import export_fmu  # noqa: E402  (after register_assert_rewrite)
+from cablerobots.export import FMU_CACHE_ENV, export_fmu  # noqa: E402  (after register_assert_rewrite)
 from tests.support.models import ModelCache  # noqa: E402
 from tests.support.physics import CableFmus  # noqa: E402
 
@@ -56,3 +56,10 @@ def cable_fmus(tmp_path_factory) -> CableFmus:
         root = root / "cable-fmus"
     root.mkdir(parents=True, exist_ok=True)
     return CableFmus(root)
+
+
+@pytest.fixture
+def no_fmu_cache(monkeypatch) -> None:
+    """Without $CABLEROBOTS_FMU_CACHE (CI sets it): for the tests of when a folder's FMU is
+    rebuilt, which a copy from the cache would answer instead."""
+    monkeypatch.delenv(FMU_CACHE_ENV, raising=False)

@@ -74,7 +74,7 @@ def test_fmu_without_the_requested_interface(tmp_path):
         simulate(cs_only, "me")
 
 
-def test_stale_fmu_beside_newer_sources_is_rebuilt(tmp_path):
+def test_stale_fmu_beside_newer_sources_is_rebuilt(tmp_path, no_fmu_cache):
     source = tmp_path / "src" / "Tiny.mo"
     source.parent.mkdir()
     source.write_text(TINY)

@@ -86,6 +86,13 @@ def test_openmodelica_backend_without_omc(tmp_path, capsys):
     assert_one_line_error(code, err, TOOL_MISSING, "backend openmodelica needs omc", "--backend builtin")
 
 
+def _with_python_sigint() -> None:
+    """In the child before exec: SIGINT at its default, so that Python installs its Ctrl-C handler
+    as it does under a terminal (a background job of a script, as CI may run the suite, starts
+    with SIGINT ignored, which the child would inherit and keep)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _interrupt_when(process: subprocess.Popen, marker: str, timeout: float = 600) -> list[str]:
     """Send Ctrl-C (SIGINT) once ``marker`` appears on the process's stderr; its stderr lines."""
     lines: list[str] = []
@@ -109,7 +116,8 @@ def test_ctrl_c_during_a_build_leaves_no_fmu_and_the_next_export_builds_it(tmp_p
     out = tmp_path / "out"
     command = [sys.executable, "-m", "cablerobots.cli", "export", "--library", str(source), "--model", "Chain",
                "--out", str(out), "--backend", "builtin", "-v"]
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=_with_python_sigint)
     err = _interrupt_when(process, "translate (CasADi)")
     assert process.returncode == INTERRUPTED, err
     assert err[-1].startswith("interrupted") and not any("Traceback" in line for line in err), err
@@ -129,7 +137,8 @@ def test_ctrl_c_during_a_simulation_leaves_no_results(tmp_path):
     out = tmp_path / "out"
     command = [sys.executable, "-m", "cablerobots.cli", "cablar", "--trajectory", str(trajectory), "--mode", "me",
                "--out", str(out), "--fmus", str(fmu_dir())]
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=_with_python_sigint)
     err = _interrupt_when(process, "CABLAR me")
     assert process.returncode == INTERRUPTED, err
     assert err[-1].startswith("interrupted") and not any("Traceback" in line for line in err), err

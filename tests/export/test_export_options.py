@@ -67,7 +67,7 @@ def test_bad_modifiers_are_refused(chain, tmp_path, modifiers, message):
         export_fmu(chain, "Chain", tmp_path / "out", backend="builtin", modifiers=modifiers)
 
 
-def test_an_up_to_date_fmu_is_kept_and_a_stale_one_rebuilt(chain, tmp_path):
+def test_an_up_to_date_fmu_is_kept_and_a_stale_one_rebuilt(chain, tmp_path, no_fmu_cache):
     out = tmp_path / "out"
     first = export_fmu_report(chain, "Chain", out, backend="builtin", force=False)
     again = export_fmu_report(chain, "Chain", out, backend="builtin", force=False)

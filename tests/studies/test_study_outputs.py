@@ -90,12 +90,18 @@ def test_ctrl_c_while_the_files_move_waits_until_they_are_all_in_place(earlier_r
 
 
 def test_interrupts_held_raises_after_the_block():
-    done = []
-    with pytest.raises(KeyboardInterrupt), interrupts_held():
-        os.kill(os.getpid(), signal.SIGINT)
-        done.append(True)
-    assert done == [True]
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    # Python's own handler, as a terminal starts it (a background job of a script starts it with
+    # SIGINT ignored, and interrupts_held restores whatever was there)
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        done = []
+        with pytest.raises(KeyboardInterrupt), interrupts_held():
+            os.kill(os.getpid(), signal.SIGINT)
+            done.append(True)
+        assert done == [True]
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    finally:
+        signal.signal(signal.SIGINT, before)
 
 
 # --- every study ----------------------------------------------------------------------------

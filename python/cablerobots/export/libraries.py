@@ -21,6 +21,7 @@ import pickle
 import re
 import shutil
 import tempfile
+import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -42,6 +43,7 @@ from .source_rewrite import (
 PATH_ENVS = ("CABLEROBOTS_LIBRARY_PATH", "MODELICAPATH")
 CACHE_ENV = "CABLEROBOTS_LIBRARY_CACHE"
 _CACHE_ENTRIES = 8  # prepared library sets kept (newest first)
+_IN_USE_S = 3600.0  # an entry used this recently may be in use: never pruned
 # bump when rewritten() or what a cache entry holds changes (source_rewrite.py is hashed itself)
 _LAYOUT = "1"
 _NOT_COPIED = ("*.fmu", "__pycache__", ".git")
@@ -263,8 +265,12 @@ def _store(entry: Path, libraries: list[Library], texts: dict[Path, str],
 
 
 def _prune(cache: Path) -> None:
-    """Keep the newest entries only."""
+    """Keep the newest entries, and any used within the last hour: an entry another export is
+    reading (its rumoca load takes minutes; ``prepare`` touched it as it started) is never
+    removed under it."""
     entries = sorted((p for p in cache.iterdir() if p.is_dir() and not p.name.startswith(".")),
                      key=lambda p: p.stat().st_mtime, reverse=True)
+    now = time.time()
     for old in entries[_CACHE_ENTRIES:]:
-        shutil.rmtree(old, ignore_errors=True)
+        if now - old.stat().st_mtime > _IN_USE_S:
+            shutil.rmtree(old, ignore_errors=True)

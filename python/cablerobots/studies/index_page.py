@@ -23,6 +23,7 @@ from pathlib import Path
 import pandas as pd
 
 from .run_figures import FIGURES
+from .run_interference import FIGURE as INTERFERENCE_FIGURE
 
 WORKSPACE_DIR = "workspace"  # where a workspace study writes its maps (PNG files)
 REGRESS_DIR = "regress"
@@ -219,7 +220,9 @@ def _runs_section(runs: list[tuple[str, Path, dict]], root: Path) -> list[str]:
                          "page</a>" + "".join(f", <a href='{_esc(_rel(v, root))}'>{v.suffix[1:].upper()} for "
                                               "slides</a>" for v in sorted(folder.glob("animation.*"))
                                               if v.suffix in (".gif", ".mp4")) + ".</p>")
-        for file, caption in FIGURES.items():
+        shown = {**FIGURES, INTERFERENCE_FIGURE: "Interference: the closest approach of every cable pair and of each "
+                 "cable to the platform, straight and sagging cables"}
+        for file, caption in shown.items():
             if (folder / file).is_file():
                 parts.append(_figure(folder / file, root, caption))
     return parts

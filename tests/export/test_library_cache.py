@@ -1,0 +1,27 @@
+"""The cache of prepared (rewritten) library sets keeps the newest entries and never removes one
+that another export may be reading."""
+
+from __future__ import annotations
+
+import os
+import time
+
+from cablerobots.export import libraries
+
+
+def _entries(cache, ages_s):
+    now = time.time()
+    for k, age in enumerate(ages_s):
+        entry = cache / f"entry{k:02d}"
+        entry.mkdir()
+        os.utime(entry, (now - age, now - age))
+
+
+def test_pruning_keeps_the_newest_and_every_entry_used_within_the_hour(tmp_path):
+    kept = libraries._CACHE_ENTRIES
+    # the newest `kept` entries, two more used minutes ago (in use, maybe), three unused for days
+    _entries(tmp_path, [60.0 * k for k in range(kept + 2)] + [86400.0 * (k + 1) for k in range(3)])
+    (tmp_path / ".entry-staging").mkdir()  # an entry being written: never touched
+    libraries._prune(tmp_path)
+    left = sorted(p.name for p in tmp_path.iterdir())
+    assert left == [".entry-staging"] + [f"entry{k:02d}" for k in range(kept + 2)]
