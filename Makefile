@@ -33,7 +33,7 @@ test: setup
 	$(BIN)/python -m pytest -n $(JOBS) tests
 
 # The layers where the Python version matters, for CI's second Python (.ci/run).
-FAST_TESTS := tests/package tests/robot tests/fmu tests/export/test_constructs.py
+FAST_TESTS := tests/package tests/fmu tests/export/test_constructs.py
 test-fast: setup
 	$(BIN)/python -m pytest -n $(JOBS) $(FAST_TESTS)
 

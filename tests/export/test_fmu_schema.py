@@ -17,6 +17,7 @@ from cablerobots.export import ensure_fmu
 from cablerobots.export.description import library_version
 from cablerobots.library import default_library, example_models
 from cablerobots.studies import cablar
+from tests.support.cli import export_source
 from tests.support.fmi_validation import validate_fmu
 from tests.support.library_fmus import fmu_dir
 
@@ -78,13 +79,27 @@ def test_schema_check_catches_a_broken_description(schema):
     assert not schema.validate(broken)
 
 
+ARRAYS = """model Arrays
+  parameter Real k[3] = {1, 2, 3};
+  Real x[3, 2](each start = 1, each fixed = true);
+equation
+  for i in 1:3 loop
+    der(x[i, 1]) = -k[i]*x[i, 1];
+    der(x[i, 2]) = -k[i]*x[i, 2] + x[i, 1];
+  end for;
+end Arrays;
+"""
+
+
 def test_the_validator_run_per_name_shape_finds_what_fmpys_finds(tmp_path):
     """tests.support.fmi_validation checks one name of each shape with fmpy's grammar: a name
     made illegal (a part starting with a digit) among the indexed ones is still found, as fmpy's
-    own validate_fmu finds it, and the untouched FMU is valid for both."""
-    fmu = ensure_fmu(default_library(), "CableRobots.Examples.SagTest", fmu_dir(), backend="builtin")
+    own validate_fmu finds it, and the untouched FMU is valid for both (a small model of arrays:
+    fmpy's check takes ~35 ms a name)."""
+    fmu = export_source(tmp_path, "Arrays", ARRAYS)
     assert validate_fmu(fmu) == [] == fmpy_validate_fmu(str(fmu))
-    broken = tmp_path / fmu.name
+    broken = tmp_path / "broken" / fmu.name
+    broken.parent.mkdir()
     with zipfile.ZipFile(fmu) as source, zipfile.ZipFile(broken, "w") as target:
         for item in source.infolist():
             data = source.read(item)
