@@ -25,3 +25,14 @@ def test_pruning_keeps_the_newest_and_every_entry_used_within_the_hour(tmp_path)
     libraries._prune(tmp_path)
     left = sorted(p.name for p in tmp_path.iterdir())
     assert left == [".entry-staging"] + [f"entry{k:02d}" for k in range(kept + 2)]
+
+
+def test_each_python_version_has_its_own_entries(tmp_path, monkeypatch):
+    """The declarations are pickled: another Python may not read them (3.13 pickles paths as
+    pathlib._local, which 3.11 lacks), so the entry's key carries the version."""
+    library = tmp_path / "Lib.mo"
+    library.write_text("package Lib\n  model M\n  end M;\nend Lib;\n")
+    found = libraries.libraries_for(library, "Lib.M")
+    ours = libraries.content_digest(found)
+    monkeypatch.setattr(libraries.sys, "version_info", (3, 99, 0, "final", 0))
+    assert libraries.content_digest(found) != ours

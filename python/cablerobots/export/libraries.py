@@ -20,6 +20,7 @@ import os
 import pickle
 import re
 import shutil
+import sys
 import tempfile
 import time
 from collections.abc import Mapping, Sequence
@@ -170,8 +171,9 @@ def cache_dir() -> Path:
 def content_digest(libraries: list[Library]) -> str:
     """Hash of every file of ``libraries`` (names, relative paths, bytes) and of the code that
     rewrites them (source_rewrite.py, and ``_LAYOUT`` for this module): what a prepared copy is
-    built from."""
-    h = hashlib.sha256(_LAYOUT.encode())
+    built from; and the Python version, whose pickle of the declarations another version may not
+    read (3.13's paths pickle as ``pathlib._local``, which 3.11 lacks)."""
+    h = hashlib.sha256(f"{_LAYOUT}|python{sys.version_info[0]}.{sys.version_info[1]}".encode())
     h.update(Path(source_rewrite.__file__).read_bytes())
     for library in libraries:
         h.update(f"\0{library.name}\0{library.path.is_dir()}".encode())
