@@ -47,8 +47,11 @@ def test_stiffness_times_length_and_mass_per_length_stay_constant_as_the_length_
     - k·l = E·A (eq. 7); each spring has k/(nElm+1) (eq. 8), so the chain has k/(nElm+1)²;
     - m/l = mSpec (eq. 11), or rho·A with ``useDensity`` (eq. 9); each element mass is m/nElm
       (eq. 10) and they add up to m;
-    - the load follows the winch: it hangs deltaCable lower, within 1 mm (the stretch is at
-      most 0.45 mm here, at the largest length and acceleration, plus the transients)."""
+    - the load follows the winch, hanging deltaCable lower and further by the cable's static
+      stretch at its current length: within 0.2 mm once the hold is over (measured 0.16 mm in
+      ME and CS: the load's acceleration, up to 1.8 m/s², and the axial damping), where the
+      stretch itself reaches 0.29 mm, so a cable that did not stretch, or stretched twice as
+      much, fails."""
 
     p = PAYOUT
     modifiers = {"nElm": N}
@@ -91,7 +94,11 @@ def test_stiffness_times_length_and_mass_per_length_stay_constant_as_the_length_
     np.testing.assert_allclose(element, np.broadcast_to(m[:, None] / N, element.shape), rtol=1e-12)
     np.testing.assert_allclose(element.sum(axis=1), m, rtol=1e-12)
 
-    assert np.max(np.abs(df["zLoad"].to_numpy() + delta)) < 1e-3
+    static = np.array([hanging_chain_drops(N, EA / cable_l / (N + 1), mass_per_length * cable_l / N, p["mLoad"])[-1]
+                       for cable_l in length])
+    moving = t >= HOLD
+    assert np.max(static) > 0.25e-3
+    assert np.max(np.abs(df["zLoad"].to_numpy() + delta + static)[moving]) < 0.2e-3
 
 
 V_PAY = 0.5  # m/s
