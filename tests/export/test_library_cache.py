@@ -36,3 +36,23 @@ def test_each_python_version_has_its_own_entries(tmp_path, monkeypatch):
     ours = libraries.content_digest(found)
     monkeypatch.setattr(libraries.sys, "version_info", (3, 99, 0, "final", 0))
     assert libraries.content_digest(found) != ours
+
+
+OUTER = "model M\n  model Part\n    outer Real k;\n  end Part;\n  Part a;\nend M;\n"
+
+
+def test_the_same_library_in_another_folder_keeps_its_inner_outer_declarations(tmp_path, monkeypatch):
+    """A cache entry is found by content, wherever the files are: its inner/outer declarations
+    must follow them (keyed by absolute path, a copy of a model in another folder read none, and
+    an outer element without inner was exported instead of refused)."""
+    monkeypatch.setenv("CABLEROBOTS_LIBRARY_CACHE", str(tmp_path / "cache"))
+    prepared = []
+    for folder in ("first", "second"):
+        source = tmp_path / folder / "M.mo"
+        source.parent.mkdir()
+        source.write_text(OUTER)
+        prepared.append((source, libraries.prepare(libraries.libraries_for(source, "M"))))
+    (first, built), (second, cached) = prepared
+    assert len(list((tmp_path / "cache").iterdir())) == 1  # the second came from the cache
+    assert [d.names for d in built.declarations[first]] == [["k"]]
+    assert cached.declarations == {second: built.declarations[first]}

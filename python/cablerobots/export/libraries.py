@@ -46,7 +46,7 @@ CACHE_ENV = "CABLEROBOTS_LIBRARY_CACHE"
 _CACHE_ENTRIES = 8  # prepared library sets kept (newest first)
 _IN_USE_S = 3600.0  # an entry used this recently may be in use: never pruned
 # bump when rewritten() or what a cache entry holds changes (source_rewrite.py is hashed itself)
-_LAYOUT = "1"
+_LAYOUT = "2"  # 2: declarations stored by place in the set, not by absolute path
 _NOT_COPIED = ("*.fmu", "__pycache__", ".git")
 
 
@@ -214,7 +214,11 @@ def prepare(libraries: list[Library]) -> PreparedLibraries:
         _store(entry, libraries, texts, declarations)
     else:
         with open(entry / "declarations.pickle", "rb") as handle:
-            declarations = pickle.load(handle)
+            stored = pickle.load(handle)
+        # the same content may lie elsewhere now (another folder, a pytest tmp_path): stored by
+        # the place of a file in its library, found again by it
+        declarations = {path: stored[_place(k, library, path)]
+                        for k, library in enumerate(libraries) for path in library.files}
         texts = {path: _copy_of(entry, library, path).read_text(encoding="utf-8")
                  for library in libraries for path in library.files}
         os.utime(entry)  # most recently used
@@ -222,6 +226,12 @@ def prepare(libraries: list[Library]) -> PreparedLibraries:
     tops = {library.name: _copy_of(entry, library, library.top) for library in libraries}
     roots = [entry / str(k) for k in range(len(libraries))]
     return PreparedLibraries(libraries, roots, tops, texts, declarations, copies)
+
+
+def _place(index: int, library: Library, path: Path) -> tuple[int, str]:
+    """Where a file lies in a set of libraries, wherever the set is: the library's index and
+    the file's path inside it (what the content digest hashes, not the absolute path)."""
+    return index, path.relative_to(library.path.parent).as_posix()
 
 
 def _copy_of(entry: Path, library: Library, path: Path) -> Path:
@@ -255,7 +265,8 @@ def _store(entry: Path, libraries: list[Library], texts: dict[Path, str],
                 copy.write_text(texts[path], encoding="utf-8")
         (staging / "libraries.txt").write_text("\n".join(lib.name for lib in libraries) + "\n")
         with open(staging / "declarations.pickle", "wb") as handle:
-            pickle.dump(declarations, handle)
+            pickle.dump({_place(k, library, path): declarations[path]
+                         for k, library in enumerate(libraries) for path in library.files}, handle)
         try:
             os.rename(staging, entry)
         except OSError:  # another export stored the same entry first
