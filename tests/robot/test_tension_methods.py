@@ -11,7 +11,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.linalg import null_space
-from scipy.optimize import linprog, minimize
+from scipy.optimize import minimize
 from scipy.spatial import ConvexHull, HalfspaceIntersection
 
 from cablerobots import tables
@@ -31,6 +31,7 @@ from cablerobots.robot.tension_methods import (
     distribute_many,
 )
 from cablerobots.robot.trajectory import Trajectory
+from tests.support.linear_programs import lp_interior
 
 PROPERTIES = settings(max_examples=40, deadline=None, derandomize=True, database=None)
 CABLAR = cablar()
@@ -43,22 +44,6 @@ angles = st.tuples(*[st.floats(-0.3, 0.3)] * 3)
 # mostly inside CABLAR's static workspace (the pulley plane, moderate tilts)
 inner_positions = st.tuples(st.floats(0.38, 0.42), st.floats(-3.0, 3.0), st.floats(1.2, 3.5))
 small_angles = st.tuples(*[st.floats(-0.1, 0.1)] * 3)
-
-
-def lp_interior(a: np.ndarray, w: np.ndarray, t_min: float, t_max: float) -> tuple[float, np.ndarray]:
-    """max s such that A·T = w with t_min + s <= T <= t_max - s (linprog), and its T: s > 0
-    inside the feasible tensions, < 0 when there are none; |s| is the distance in N from the
-    border."""
-    n = a.shape[1]
-    cost = np.zeros(n + 1)
-    cost[-1] = -1.0
-    ones = np.ones((n, 1))
-    upper = np.vstack([np.hstack([-np.eye(n), ones]), np.hstack([np.eye(n), ones])])
-    bound = np.concatenate([np.full(n, -t_min), np.full(n, t_max)])
-    result = linprog(cost, A_ub=upper, b_ub=bound, A_eq=np.hstack([a, np.zeros((a.shape[0], 1))]), b_eq=w,
-                     bounds=[(None, None)] * (n + 1), method="highs")
-    assert result.status == 0, result.message
-    return -result.fun, result.x[:n]
 
 
 def lp_interior_slack(a: np.ndarray, w: np.ndarray, t_min: float, t_max: float) -> float:

@@ -15,7 +15,6 @@ import pandas as pd
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
-from scipy.optimize import linprog
 from scipy.spatial.transform import Rotation
 
 from cablerobots import tables
@@ -25,6 +24,7 @@ from cablerobots.robot.robot_file import read_robot
 from cablerobots.robot.tension_methods import COMPLETE_METHODS, TENSION_METHODS
 from cablerobots.robot.workspace import anchor_box
 from cablerobots.studies import workspace as study
+from tests.support.linear_programs import lp_interior
 
 PROPERTIES = settings(max_examples=25, deadline=None, derandomize=True, database=None)
 ROBOTS = {name: read_robot(name) for name in ("CABLAR", "IPAnema2", "CoGiRo")}
@@ -78,21 +78,6 @@ def test_every_table4_point_lies_inside_cablar_s_map(cablar_map):
     assert trajectory["waypoints"] == 13 and trajectory["waypoints_inside"] == 13
 
 
-def linprog_slack(a: np.ndarray, w: np.ndarray, t_min: float, t_max: float) -> float:
-    """max s with A·T = w and t_min + s <= T <= t_max - s: > 0 when tensions within the bounds
-    hold the platform, < 0 when none do."""
-    n = a.shape[1]
-    cost = np.zeros(n + 1)
-    cost[-1] = -1.0
-    ones = np.ones((n, 1))
-    upper = np.vstack([np.hstack([-np.eye(n), ones]), np.hstack([np.eye(n), ones])])
-    bound = np.concatenate([np.full(n, -t_min), np.full(n, t_max)])
-    result = linprog(cost, A_ub=upper, b_ub=bound, A_eq=np.hstack([a, np.zeros((a.shape[0], 1))]), b_eq=w,
-                     bounds=[(None, None)] * (n + 1), method="highs")
-    assert result.status == 0, result.message
-    return -result.fun
-
-
 def independent_problem(robot, position, rpy_deg, external):
     """A and the wrench the cables must apply, from the robot file's numbers: columns
     [u_i; (R b_i) x u_i], u_i from the attachment to the anchor; -external (default: -weight)."""
@@ -141,7 +126,7 @@ def test_membership_and_every_method_agree_with_linprog_away_from_the_border(nam
         external = np.concatenate([weight + np.asarray(push), np.zeros(3)])
         text = ",".join(repr(float(v)) for v in external)
     a, w = independent_problem(robot, position, rpy, external)
-    slack = linprog_slack(a, w, robot.tension_min_n, robot.tension_max_n)
+    slack = lp_interior(a, w, robot.tension_min_n, robot.tension_max_n)[0]
     assume(abs(slack) > AWAY_N)
     orientation = ",".join(repr(float(v)) for v in rpy)
     for method in TENSION_METHODS:

@@ -6,11 +6,11 @@ from __future__ import annotations
 from pathlib import Path
 
 from .page import write_page
-from .scene import RunScene, exaggerate_sag, recorded_variables, scene_from_recording
+from .scene import RunScene, check_recording, exaggerate_sag, recorded_variables, scene_from_recording
 from .video import write_video
 
-__all__ = ["RunScene", "exaggerate_sag", "recorded_variables", "scene_from_recording", "write_animation",
-           "write_page", "write_video"]
+__all__ = ["RunScene", "check_recording", "exaggerate_sag", "recorded_variables", "scene_from_recording",
+           "write_animation", "write_page", "write_video"]
 
 DEFAULT_SPEED = 5.0
 DEFAULT_SAG_FACTOR = 10.0

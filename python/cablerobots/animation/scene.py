@@ -116,13 +116,19 @@ def recorded_variables(cables: int, elements: int) -> list[str]:
     return names
 
 
+def check_recording(frame: pd.DataFrame, cables: int, elements: int, what: str) -> None:
+    """Refuse a recording that lacks ``time`` or one of :func:`recorded_variables`, naming the
+    first missing ones; ``what`` (animation, interference) says who needed them."""
+    missing = [n for n in ["time"] + recorded_variables(cables, elements) if n not in frame.columns]
+    if missing:
+        raise InputError(f"{what}: the recording lacks {', '.join(missing[:3])}"
+                         + (f" and {len(missing) - 3} more" if len(missing) > 3 else ""))
+
+
 def scene_from_recording(frame: pd.DataFrame, cables: int, elements: int, title: str) -> RunScene:
     """A :class:`RunScene` from a recording of :func:`recorded_variables` (column ``time`` and
     the variables by name). The platform box spans the attachment points in the platform frame."""
-    missing = [n for n in ["time"] + recorded_variables(cables, elements) if n not in frame.columns]
-    if missing:
-        raise InputError(f"animation: the recording lacks {', '.join(missing[:3])}"
-                         + (f" and {len(missing) - 3} more" if len(missing) > 3 else ""))
+    check_recording(frame, cables, elements, "animation")
 
     def columns(names: list[str]) -> np.ndarray:
         return frame[names].to_numpy(dtype=float)

@@ -1103,20 +1103,14 @@ def _binder_values(node: Any, names: list[str], values: tuple[int, ...]) -> dict
     them under (in a component's for-equation rumoca writes the index ``f.i``: the loop
     index shadows any ``i`` of the component there)."""
     out = dict(zip(names, values))
-    stack = [node]
-    while stack:
-        item = stack.pop()
-        if isinstance(item, dict):
-            ref = item.get("VarRef")
-            if isinstance(ref, dict):
-                name = ref.get("name")
-                name = name.get("name") if isinstance(name, dict) else name
-                for binder, value in zip(names, values):
-                    if isinstance(name, str) and name.endswith("." + binder):
-                        out[name] = value
-            stack.extend(v for v in item.values() if isinstance(v, (dict, list)))
-        elif isinstance(item, list):
-            stack.extend(item)
+    for item in _walk(node):
+        ref = item.get("VarRef")
+        if isinstance(ref, dict):
+            name = ref.get("name")
+            name = name.get("name") if isinstance(name, dict) else name
+            for binder, value in zip(names, values):
+                if isinstance(name, str) and name.endswith("." + binder):
+                    out[name] = value
     return out
 
 

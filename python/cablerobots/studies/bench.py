@@ -214,11 +214,25 @@ def _rss_mb() -> float:
 SCIPY_AGREEMENT = {"position_mm": 0.01, "orientation_deg": 0.001, "tension_n": 0.01}
 
 
+def _cablar_reference_model(trajectory, commands):
+    """The numpy/scipy model of CABLAR started where the FMU starts, driven by ``commands``
+    (winch lengths, piecewise linear, their rates by finite differences)."""
+    from ..robot import reference_model as ref
+    from ..robot.robot_file import cablar
+    from .cablar import _start_values
+
+    start = _start_values(trajectory)
+    rates = np.gradient(commands.commanded_lengths_m, commands.time_s, axis=0)
+    return ref.ReferenceModel(
+        cablar(), rB_0=np.array([start[f"rB_0[{i}]"] for i in (1, 2, 3)]),
+        rpy_0_deg=np.array([start[f"rpy_0[{i}]"] for i in (1, 2, 3)]),
+        inputs=ref.piecewise_linear_inputs(commands.time_s, commands.commanded_lengths_m, rates))
+
+
 def _scipy_reference(fmu: Path, horizon: float) -> dict:
     """The numpy/scipy CABLAR model and the FMU (CS) over the same horizon, same tolerance."""
     from ..robot import reference_model as ref
-    from ..robot.robot_file import cablar
-    from .cablar import _start_values, run_open_loop
+    from .cablar import run_open_loop
 
     trajectory, commands = _cablar_inputs("paper")
     t0, c0 = time.perf_counter(), _cpu_s()
@@ -226,12 +240,7 @@ def _scipy_reference(fmu: Path, horizon: float) -> dict:
     result = run_open_loop(fmu, trajectory, commands, "cs", progress=False, stop_time=horizon,
                            relative_tolerance=1e-6)
     fmu_wall, fmu_cpu = time.perf_counter() - t0, _cpu_s() - c0
-    start = _start_values(trajectory)
-    rates = np.gradient(commands.commanded_lengths_m, commands.time_s, axis=0)
-    model = ref.ReferenceModel(
-        cablar(), rB_0=np.array([start[f"rB_0[{i}]"] for i in (1, 2, 3)]),
-        rpy_0_deg=np.array([start[f"rpy_0[{i}]"] for i in (1, 2, 3)]),
-        inputs=ref.piecewise_linear_inputs(commands.time_s, commands.commanded_lengths_m, rates))
+    model = _cablar_reference_model(trajectory, commands)
     t0, c0 = time.perf_counter(), _cpu_s()
     outputs, solution = ref.simulate(model, result["time"].to_numpy(), rtol=1e-6, atol=1e-9)
     scipy_wall, scipy_cpu = time.perf_counter() - t0, _cpu_s() - c0

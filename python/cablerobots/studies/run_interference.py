@@ -24,8 +24,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
 
-from ..animation import recorded_variables
-from ..errors import InputError
+from ..animation import check_recording
 from ..robot.interference import (
     DEFAULT_PLATFORM_SKIP_M,
     InterferenceReport,
@@ -69,11 +68,9 @@ class RunInterference:
 
 def run_interference(raw: pd.DataFrame, n_cables: int, nelm: int, diameters_m: ArrayLike,
                      skip_m: float = DEFAULT_PLATFORM_SKIP_M) -> RunInterference:
-    """Both geometries from a recording of :func:`recorded_variables` (``time`` and the variables)."""
-    missing = [name for name in ["time"] + recorded_variables(n_cables, nelm) if name not in raw.columns]
-    if missing:
-        raise InputError(f"interference: the recording lacks {', '.join(missing[:3])}"
-                         + (f" and {len(missing) - 3} more" if len(missing) > 3 else ""))
+    """Both geometries from a recording of :func:`~cablerobots.animation.recorded_variables`
+    (``time`` and the variables)."""
+    check_recording(raw, n_cables, nelm, "interference")
 
     def columns(names: list[str]) -> np.ndarray:
         return raw[names].to_numpy(dtype=float)

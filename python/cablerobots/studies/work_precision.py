@@ -69,15 +69,9 @@ def point(solver: str, rtol: float, fmu_dir: Path, work: Path, horizon_s: float)
     extra: dict = {}
     if family == "scipy":
         from ..robot import reference_model as ref
-        from ..robot.robot_file import cablar
-        from .cablar import _start_values
+        from .bench import _cablar_reference_model
 
-        start = _start_values(trajectory)
-        rates = np.gradient(commands.commanded_lengths_m, commands.time_s, axis=0)
-        model = ref.ReferenceModel(
-            cablar(), rB_0=np.array([start[f"rB_0[{i}]"] for i in (1, 2, 3)]),
-            rpy_0_deg=np.array([start[f"rpy_0[{i}]"] for i in (1, 2, 3)]),
-            inputs=ref.piecewise_linear_inputs(commands.time_s, commands.commanded_lengths_m, rates))
+        model = _cablar_reference_model(trajectory, commands)
         t_out = np.round(np.arange(0.0, horizon_s + 5e-3, 0.01), 10)
         started, cpu = time.perf_counter(), _cpu_s()
         outputs, solution = ref.simulate(model, t_out, rtol=rtol, atol=rtol * 1e-3,

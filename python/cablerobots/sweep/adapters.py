@@ -233,6 +233,27 @@ class HoldAdapter(StudyAdapter):
         }
 
 
+#: The options of a run along a trajectory (the cablar and trajectory studies).
+RUN_OPTIONS = ("mode", "stop_time", "feedforward")
+
+
+def _run_option(key: str, value: Any, where: str) -> Any:
+    """One of :data:`RUN_OPTIONS`, checked."""
+    if key == "mode":
+        return _mode(value, where, ("me", "cs", "cosim"))
+    if key == "stop_time":
+        return _positive_seconds(value, where, key)
+    if value not in ("nominal", "sample"):
+        raise InputError(f"{where}: options.feedforward must be 'nominal' or 'sample', got {value!r}")
+    return value
+
+
+def _in_folder(name: str, folder: Path) -> Path:
+    """A file name of the spec: relative ones are in the spec's folder."""
+    path = Path(name).expanduser()
+    return path if path.is_absolute() else folder / path
+
+
 class CablarAdapter(StudyAdapter):
     """CABLAR on the Table 4 trajectory (``cablerobots cablar``); the metrics of its summary.json.
 
@@ -268,21 +289,13 @@ class CablarAdapter(StudyAdapter):
             self.inputs = {"trajectory": hashlib.sha256(Path(self.options["trajectory"]).read_bytes()).hexdigest()}
 
     def check_option(self, key: str, value: Any, where: str) -> Any:
-        if key == "mode":
-            return _mode(value, where, ("me", "cs", "cosim"))
-        if key == "stop_time":
-            return _positive_seconds(value, where, key)
-        if key == "feedforward":
-            if value not in ("nominal", "sample"):
-                raise InputError(f"{where}: options.feedforward must be 'nominal' or 'sample', got {value!r}")
-            return value
+        if key in RUN_OPTIONS:
+            return _run_option(key, value, where)
         if value is None:
             return None
         if not isinstance(value, str) or not value:
             raise InputError(f"{where}: options.trajectory must be the name of a CSV file, got {value!r}")
-        path = Path(value).expanduser()
-        if not path.is_absolute():
-            path = self.base_dir / path
+        path = _in_folder(value, self.base_dir)
         return str(path.resolve())
 
     def build(self, structure, fmu_dir, backend, progress=None) -> Path:
@@ -386,21 +399,13 @@ class TrajectoryAdapter(StudyAdapter):
         self.structure_defaults = {"nElm": cable.n_elm, "stiffnessRule": cable.stiffness_rule.name}
 
     def check_option(self, key: str, value: Any, where: str) -> Any:
-        if key == "mode":
-            return _mode(value, where, ("me", "cs", "cosim"))
-        if key == "stop_time":
-            return _positive_seconds(value, where, key)
-        if key == "feedforward":
-            if value not in ("nominal", "sample"):
-                raise InputError(f"{where}: options.feedforward must be 'nominal' or 'sample', got {value!r}")
-            return value
+        if key in RUN_OPTIONS:
+            return _run_option(key, value, where)
         if value is None:
             return None
         if not isinstance(value, str) or not value:
             raise InputError(f"{where}: options.{key} must be a name or a file name, got {value!r}")
-        path = Path(value).expanduser()
-        if not path.is_absolute():
-            path = self.base_dir / path
+        path = _in_folder(value, self.base_dir)
         if key == "robot" and not (path.suffix == ".toml" or path.exists()):
             return value  # a bundled robot's name
         return str(path.resolve())
